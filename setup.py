@@ -1,0 +1,32 @@
+"""Build script for the purvis_ros ament_python package."""
+
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = 'purvis_ros'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        ('share/' + package_name + '/config', sorted(glob('config/*.yaml'))),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='purvis_ros maintainers',
+    maintainer_email='maintainers@example.com',
+    description='Real-time parachute inflation estimates (Purvis 1981) for ROS 2.',
+    license='Apache-2.0',
+    extras_require={'test': ['pytest']},
+    entry_points={
+        'console_scripts': [
+            'purvis-simulate = purvis_ros.cli:main',
+            'inflation_node = purvis_ros.inflation_node:main',
+            'forebody_sim = purvis_ros.forebody_sim:main',
+        ],
+    },
+)
