@@ -1,0 +1,76 @@
+"""``purvis-simulate``: simulate one inflation offline from a parameter file.
+
+Exit status 0 on success, 2 on a bad config, key, value or option (one line on stderr).
+"""
+
+import argparse
+import os
+import sys
+
+from .config import ConfigError, load
+from .model.parameters import ParameterError
+from .model.simulate import simulate
+from .model.stepper import ModelDomainError
+from .report import plot_history, write_csv
+
+PROG = 'purvis-simulate'
+
+
+def parser():
+    """Return the argument parser of ``purvis-simulate``."""
+    ap = argparse.ArgumentParser(
+        prog=PROG, description='Simulate a parachute inflation (Purvis 1981) from line '
+        'stretch, from a ROS 2 parameter file of inflation_node, in SI units.')
+    ap.add_argument('config', help='YAML parameter file (inflation_node: ros__parameters:)')
+    ap.add_argument('--duration', type=float, default=None, metavar='S',
+                    help='simulated time [s] (default: 40 s / V, V the initial speed)')
+    ap.add_argument('--infinite-mass', action='store_true',
+                    help='hold the forebody at its initial speed (wind-tunnel case)')
+    ap.add_argument('--set', action='append', default=[], metavar='KEY=VALUE',
+                    help='override a parameter, e.g. --set canopy.mass=3.2 (repeatable)')
+    ap.add_argument('--csv', metavar='FILE', help='write the time history as CSV')
+    ap.add_argument('--plot', metavar='FILE.png', help='plot radius, forces and speeds')
+    return ap
+
+
+def run(args):
+    """Run the simulation of parsed ``args``; print the summary; return the result."""
+    params, _ = load(args.config, args.set)
+    if args.duration is not None and not args.duration > 0.0:
+        raise ConfigError(f'--duration {args.duration!r}: must be a positive number of seconds')
+    result = simulate(params, args.duration, infinite_mass=args.infinite_mass)
+    summary = result.summary()
+    mode = 'infinite forebody mass' if not result.free_forebody else 'free forebody'
+    print(f'{os.path.basename(args.config)}: {mode}, '
+          f'{result["time_s"][-1]:.3f} s simulated, {len(result["time_s"])} samples')
+    for line in summary.lines():
+        print('  ' + line)
+    if args.csv:
+        write_csv(args.csv, result.columns)
+        print(f'  wrote {args.csv}')
+    if args.plot:
+        plot_history(args.plot, result.columns, summary,
+                     title=f'{os.path.basename(args.config)} ({mode})')
+        print(f'  wrote {args.plot}')
+    return result
+
+
+def main(argv=None):
+    """Entry point of ``purvis-simulate``; returns the exit status."""
+    args = parser().parse_args(argv)
+    try:
+        run(args)
+    except (ConfigError, ParameterError) as exc:
+        print(f'{PROG}: error: {exc}', file=sys.stderr)
+        return 2
+    except ModelDomainError as exc:
+        print(f'{PROG}: model error: {exc}', file=sys.stderr)
+        return 1
+    except OSError as exc:
+        print(f'{PROG}: error: {exc}', file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

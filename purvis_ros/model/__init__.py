@@ -1,0 +1,1 @@
+"""Physics core of the Purvis (1981) inflation model; no ROS imports."""

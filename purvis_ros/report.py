@@ -1,0 +1,71 @@
+"""Write simulation histories as CSV and plot them (radius, tension, drag, speeds)."""
+
+import csv
+import os
+
+#: CSV columns: (header, Estimate field).
+CSV_COLUMNS = (
+    ('time_s', 'time_s'),
+    ('canopy_radius_m', 'canopy_radius_m'),
+    ('line_tension_N', 'line_tension_N'),
+    ('drag_N', 'drag_N'),
+    ('forebody_speed_mps', 'forebody_speed_mps'),
+    ('canopy_speed_mps', 'canopy_speed_mps'),
+    ('radial_rate_mps', 'radial_rate_mps'),
+    ('riser_force_N', 'riser_force_N'),
+    ('line_angle_rad', 'line_angle_rad'),
+    ('separation_m', 'separation_m'),
+)
+
+
+def _ensure_parent(path):
+    parent = os.path.dirname(os.path.abspath(path))
+    os.makedirs(parent, exist_ok=True)
+
+
+def write_csv(path, columns):
+    """Write ``columns`` (a mapping of Estimate field to array) to ``path`` as CSV."""
+    _ensure_parent(path)
+    present = [(head, name) for head, name in CSV_COLUMNS if name in columns]
+    with open(path, 'w', newline='', encoding='utf-8') as stream:
+        writer = csv.writer(stream)
+        writer.writerow([head for head, _ in present])
+        for row in zip(*(columns[name] for _, name in present)):
+            writer.writerow([f'{x:.9g}' for x in row])
+
+
+def plot_history(path, columns, summary=None, title=''):
+    """Plot radius, tension and drag, and speeds against time into the PNG ``path``."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    _ensure_parent(path)
+    t = columns['time_s']
+    fig, (ax_r, ax_f, ax_v) = plt.subplots(3, 1, sharex=True, figsize=(8, 9))
+    ax_r.plot(t, columns['canopy_radius_m'], color='C0', label='canopy radius $r_c$')
+    if summary is not None:
+        ax_r.axhline(summary.steady_radius_m, color='0.5', ls='--', lw=1,
+                     label=f'steady radius {summary.steady_radius_m:.3f} m')
+        if summary.fill_time_s is not None:
+            ax_r.axvline(summary.fill_time_s, color='C3', ls=':', lw=1,
+                         label=f'fill time {summary.fill_time_s:.3f} s')
+    ax_r.set_ylabel('radius [m]')
+    ax_f.plot(t, columns['line_tension_N'] / 1e3, color='C1', label='line tension (all lines)')
+    ax_f.plot(t, columns['drag_N'] / 1e3, color='C2', label='canopy drag')
+    if summary is not None:
+        ax_f.plot([summary.peak_tension_time_s], [summary.peak_tension_N / 1e3], 'v',
+                  color='C1', label=f'peak {summary.peak_tension_N / 1e3:.3g} kN')
+    ax_f.set_ylabel('force [kN]')
+    ax_v.plot(t, columns['forebody_speed_mps'], color='C4', label='forebody speed')
+    ax_v.plot(t, columns['canopy_speed_mps'], color='C5', label='canopy (skirt) speed')
+    ax_v.set_ylabel('speed [m/s]')
+    ax_v.set_xlabel('time since line stretch [s]')
+    for ax in (ax_r, ax_f, ax_v):
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc='best', fontsize='small')
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
