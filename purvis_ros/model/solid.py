@@ -16,9 +16,15 @@ def inlet_velocity(R_c, Rdot_c, v_c):
 
 
 def inlet_pressure(v_c, v_i):
-    """Return Q_i = v_c^2 - (v_c - v_i)^2, Bernoulli from freestream to the inlet, Eq. 30."""
+    """Return Q_i, the inlet pressure by Bernoulli in the canopy frame, Eq. 30.
+
+    Inflow (v_c > v_i): Q_i = v_c^2 - (v_c - v_i)^2 as printed, along the streamline from
+    the freestream into the mouth. Outflow (v_i > v_c, the canopy shrinking faster than it
+    advances): air leaving the mouth forward must overcome the oncoming stagnation pressure,
+    Q_i = v_c^2 + (v_i - v_c)^2. One signed form covers both (docs/model.md, correction C4).
+    """
     rel = v_c - v_i
-    return v_c * v_c - rel * rel
+    return v_c * v_c - rel * abs(rel)
 
 
 def stagnation_pressure(v_c, Rdot_c):

@@ -1,0 +1,135 @@
+"""The shared config format and the purvis-simulate command line."""
+
+import csv
+import re
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+from model_cases import CONFIG
+from purvis_ros import cli
+from purvis_ros.config import ConfigError, load, read_file
+
+NESTED = textwrap.dedent('''\
+    inflation_node:
+      ros__parameters:
+        auto_deploy: true
+        canopy: {radial_length: 0.3, mass: 0.015, porosity: 0.0, initial_radius: 0.03,
+                 initial_speed_ratio: 1.0}
+        lines: {count: 12, unstretched_length: 0.6, stiffness: 1500.0, mass: 0.004}
+        forebody: {mass: .inf, initial_speed: 15.0, gravity_angle: 1.5707963267948966}
+        air_density: 1.225
+        gravity: 9.80665
+    ''')
+
+
+def write(tmp_path, text, name='c.yaml'):
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def dotted(text):
+    """Rewrite the nested NESTED into dotted keys under a /** section."""
+    flat = read_file_text(text)
+    lines = ['/**:', '  ros__parameters:'] + [f'    {k}: {v!r}' for k, v in flat.items()]
+    return '\n'.join(lines).replace('inf', '.inf').replace('True', 'true') + '\n'
+
+
+def read_file_text(text):
+    import yaml
+    from purvis_ros.config import ros_parameters
+    return ros_parameters(yaml.safe_load(text), 'text')
+
+
+def test_nested_and_dotted_forms_give_the_same_parameters(tmp_path):
+    a, _ = load(write(tmp_path, NESTED, 'a.yaml'))
+    b, _ = load(write(tmp_path, dotted(NESTED), 'b.yaml'))
+    assert a == b
+    shipped, _ = load(CONFIG / 'wind_tunnel_solid.yaml')
+    assert a == shipped
+
+
+def test_node_section_overrides_the_wildcard(tmp_path):
+    text = NESTED + ('/**:\n  ros__parameters:\n    canopy.mass: 9.0\n'
+                     '    solver.max_step_tau: 0.005\n')
+    text += 'forebody_sim:\n  ros__parameters:\n    rate: 100.0\n'
+    p, values = load(write(tmp_path, text))
+    assert p.canopy_mass == 0.015 and p.max_step_tau == 0.005
+    assert values['auto_deploy'] is True
+
+
+def test_overrides_apply_after_the_file(tmp_path):
+    p, _ = load(write(tmp_path, NESTED), ['canopy.mass=0.02', 'lines.count=8'])
+    assert (p.canopy_mass, p.line_count) == (0.02, 8)
+
+
+@pytest.mark.parametrize('text,message', [
+    ('inflation_node: [1, 2', 'invalid YAML at line'),
+    ('- 1\n- 2\n', 'expected a ROS parameter file'),
+    ('other_node:\n  ros__parameters: {a: 1}\n', 'no inflation_node: ros__parameters'),
+    ('inflation_node:\n  canopy: {mass: 1}\n', 'has no ros__parameters'),
+    (NESTED.replace('stiffness', 'stiffnes'), "unknown parameter 'lines.stiffnes' "
+                                              '(did you mean lines.stiffness?)'),
+])
+def test_bad_files_raise_config_errors(tmp_path, text, message):
+    with pytest.raises(ConfigError, match=re.escape(message)):
+        load(write(tmp_path, text))
+
+
+def test_missing_file_is_named(tmp_path):
+    with pytest.raises(ConfigError, match='no such file'):
+        read_file(tmp_path / 'absent.yaml')
+
+
+@pytest.mark.parametrize('args,message', [
+    (['{missing}'], 'no such file'),
+    (['{bad}'], 'invalid YAML'),
+    (['{good}', '--set', 'canopy.mass=-1'], 'canopy.mass = -1 is out of range'),
+    (['{good}', '--set', 'canopy.colour=red'], "unknown parameter 'canopy.colour'"),
+    (['{good}', '--set', 'canopy.mass'], 'expected KEY=VALUE'),
+    (['{good}', '--duration', '-1'], '--duration'),
+])
+def test_cli_errors_exit_2_with_one_line_and_no_traceback(tmp_path, capsys, args, message):
+    names = {'missing': tmp_path / 'nope.yaml', 'bad': write(tmp_path, 'a: [', 'bad.yaml'),
+             'good': write(tmp_path, NESTED)}
+    argv = [a.format(**names) for a in args]
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count('\n') == 1 and 'Traceback' not in err
+    assert err.startswith('purvis-simulate: error: ') and message in err
+
+
+def test_cli_writes_csv_and_plot_and_prints_the_summary(tmp_path, capsys):
+    out_csv, out_png = tmp_path / 'o' / 'run.csv', tmp_path / 'run.png'
+    status = cli.main([str(CONFIG / 'wind_tunnel_solid.yaml'), '--duration', '0.2',
+                       '--csv', str(out_csv), '--plot', str(out_png)])
+    assert status == 0
+    text = capsys.readouterr().out
+    for word in ('peak line tension', 'fill time', 'steady radius'):
+        assert word in text
+    with open(out_csv) as stream:
+        rows = list(csv.DictReader(stream))
+    assert {'time_s', 'canopy_radius_m', 'line_tension_N', 'drag_N', 'forebody_speed_mps',
+            'canopy_speed_mps'} <= set(rows[0])
+    assert float(rows[-1]['time_s']) == pytest.approx(0.2)
+    assert float(rows[0]['canopy_radius_m']) == pytest.approx(0.03)
+    assert out_png.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+
+
+def test_cli_infinite_mass_flag_holds_the_forebody_speed(tmp_path):
+    out = tmp_path / 'run.csv'
+    assert cli.main([str(CONFIG / 'full_scale_solid.yaml'), '--infinite-mass', '--duration',
+                     '0.5', '--csv', str(out)]) == 0
+    with open(out) as stream:
+        speeds = {float(r['forebody_speed_mps']) for r in csv.DictReader(stream)}
+    assert speeds == {50.0}
+
+
+def test_cli_module_runs_as_a_program_with_status_2_on_error(tmp_path):
+    proc = subprocess.run([sys.executable, '-m', 'purvis_ros.cli', str(tmp_path / 'x.yaml')],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2
+    assert proc.stderr.strip().endswith('no such file') and 'Traceback' not in proc.stderr
