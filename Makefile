@@ -1,0 +1,37 @@
+# Developer and CI entry points. Needs only python3 (with venv) and make.
+#   make test   lint and run the tests (installs .venv first if needed)
+#   make demo   run the simulator on the full-scale solid-canopy case
+
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: venv lint test demo clean
+
+venv: $(STAMP)
+
+# Rebuilt only when the requirements or the package metadata change. `pip install -e .`
+# gives the imports and the console scripts in .venv/bin; it does not install setup.py's
+# data_files (setuptools' editable wheels drop them), so .venv is not an ament prefix for
+# purvis_ros: the installed-layout tests build with colcon instead (test/conftest.py).
+$(STAMP): requirements.txt setup.py setup.cfg package.xml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --upgrade pip
+	$(BIN)/python -m pip install -r requirements.txt
+	$(BIN)/python -m pip install -e .
+	touch $@
+
+lint: venv
+	$(BIN)/ruff check .
+
+test: venv lint
+	$(BIN)/python -m pytest -q
+
+demo: venv
+	mkdir -p out
+	$(BIN)/purvis-simulate config/full_scale_solid.yaml \
+		--plot out/full_scale_solid.png --csv out/full_scale_solid.csv
+
+clean:
+	rm -rf $(VENV) build install log out .pytest_cache .ruff_cache
