@@ -1,0 +1,131 @@
+"""ROS parameters of ``inflation_node``: names, descriptors, defaults and validation.
+
+The model parameters are the keys of :data:`purvis_ros.model.parameters.SPECS`; their
+defaults are the values of the shipped full-scale config (``full_scale_solid.yaml``), read
+from the installed share directory or, in a source checkout, from ``config/``, so that no
+number is written twice. The node's own parameters are :data:`NODE_SPECS` (numbers, checked
+with the same :class:`Spec` machinery) and :data:`NODE_CHOICES` / :data:`NODE_FLAGS`.
+"""
+
+import math
+from pathlib import Path
+
+from .config import ConfigError, model_values, read_file
+from .model.parameters import SPEC_BY_KEY, SPECS, ParameterError, Parameters, Spec
+
+PACKAGE = 'purvis_ros'
+DEFAULT_CONFIG = 'full_scale_solid.yaml'
+INF = math.inf
+
+#: Numeric node-only parameters (key, field, unit, description, low, high, open ends, default).
+NODE_SPECS = (
+    Spec('min_deploy_speed', 'min_deploy_speed', 'm/s',
+         'least forebody speed at which the model may start (line stretch); a slower '
+         'first message is rejected (speed_too_low) and the node stays armed',
+         0.0, INF, low_open=True, high_open=True, default=1.0),
+    Spec('max_input_gap', 'max_input_gap', 's',
+         'longest stamp gap between accepted messages while inflating; a longer gap is '
+         'rejected (gap_too_long) and puts the node in the fault phase until ~/reset; '
+         '.inf disables the check',
+         0.0, INF, low_open=True, default=0.5),
+    Spec('diagnostics_period', 'diagnostics_period', 's',
+         'period of the /diagnostics report, on the node clock (sim time if use_sim_time)',
+         0.0, 3600.0, low_open=True, default=1.0),
+    Spec('log_throttle', 'log_throttle', 's',
+         'least wall time between two log lines about the same rejection reason',
+         0.0, 3600.0, default=5.0),
+)
+NODE_SPEC_BY_KEY = {spec.key: spec for spec in NODE_SPECS}
+
+#: String node parameters: key -> (default, allowed values, description).
+NODE_CHOICES = {
+    'input_type': ('twist', ('twist', 'odometry'),
+                   'input message: twist (geometry_msgs/TwistStamped on forebody/twist) or '
+                   'odometry (nav_msgs/Odometry on forebody/odom); read-only, set at start-up'),
+}
+
+#: Boolean node parameters: key -> (default, description).
+NODE_FLAGS = {
+    'auto_deploy': (True, 'true: the first valid message deploys (line stretch at its '
+                          'stamp); false: wait for the deploy topic or the ~/deploy service'),
+}
+
+#: Every node-only parameter name (all of them must be in config.NODE_KEYS).
+NODE_PARAM_NAMES = tuple(NODE_SPEC_BY_KEY) + tuple(NODE_CHOICES) + tuple(NODE_FLAGS)
+
+
+def default_config_path():
+    """Return the path of the shipped full-scale config, or None if it cannot be found.
+
+    The installed share directory (found through the ament index, as after ``colcon
+    build``) comes first, then ``config/`` of a source checkout (the pip editable venv).
+    """
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        share = Path(get_package_share_directory(PACKAGE)) / 'config' / DEFAULT_CONFIG
+        if share.is_file():
+            return share
+    except (ImportError, LookupError, OSError, ValueError):
+        pass
+    source = Path(__file__).resolve().parent.parent / 'config' / DEFAULT_CONFIG
+    return source if source.is_file() else None
+
+
+def model_defaults():
+    """Return ({model key: default value}, problem text or '').
+
+    Values come from :func:`default_config_path`, else from the spec defaults; a key with
+    neither is missing from the result and the problem says so.
+    """
+    values = {spec.key: spec.default for spec in SPECS if spec.default is not None}
+    path = default_config_path()
+    if path is None:
+        return values, f'{DEFAULT_CONFIG} not found: model parameters have no defaults'
+    try:
+        values.update(model_values(read_file(path)))
+    except ConfigError as exc:
+        return values, str(exc)
+    return values, ''
+
+
+def model_description(spec):
+    """Return the ROS descriptor text of a model parameter: meaning, unit, range, effect."""
+    text = f'{spec.description} [{spec.unit}]; takes effect at the next line stretch'
+    if spec.key in ('forebody.initial_speed', 'forebody.gravity_angle'):
+        text += ' (the node replaces it with the measured value at line stretch)'
+    return text
+
+
+def as_float(key, value):
+    """Return a model value as the ROS type of its parameter (int for integers, else float)."""
+    spec = SPEC_BY_KEY[key]
+    return int(value) if spec.integer else float(value)
+
+
+def check_node_value(key, value):
+    """Return None if ``value`` is allowed for the node parameter ``key``, else the reason."""
+    if key in NODE_SPEC_BY_KEY:
+        try:
+            NODE_SPEC_BY_KEY[key].check(value)
+        except ParameterError as exc:
+            return str(exc)
+        return None
+    if key in NODE_CHOICES:
+        allowed = NODE_CHOICES[key][1]
+        if value not in allowed:
+            return f'{key} = {value!r}: must be one of {", ".join(allowed)}'
+        return None
+    if key in NODE_FLAGS and not isinstance(value, bool):
+        return f'{key} = {value!r}: must be true or false'
+    return None
+
+
+def check_model_values(values):
+    """Return (Parameters, '') for a complete set of model ``values``, else (None, reason).
+
+    Checks every key with its spec and the cross-field constraints of :class:`Parameters`.
+    """
+    try:
+        return Parameters.from_keys(values), ''
+    except (ParameterError, TypeError, ValueError) as exc:
+        return None, str(exc)
