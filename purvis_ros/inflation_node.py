@@ -105,7 +105,8 @@ class InflationNode(Node):
         self.accepted = 0
         self.rejected = dict.fromkeys(rules.REASONS, 0)
         self.ignored = {WAITING: 0, FAULT: 0}
-        self._received_in_period = 0
+        self.received = 0
+        self._received_at_report = 0
         self._period_start = self.get_clock().now()
         self.timing = CallbackTimer()
         self._rejected_at_report = 0
@@ -334,39 +335,55 @@ class InflationNode(Node):
     def on_twist(self, msg):
         """Handle a geometry_msgs/TwistStamped: linear velocity in header.frame_id."""
         t0 = time.perf_counter()
+        self.received += 1
         v = msg.twist.linear
-        self.step(msg.header, v.x, v.y, v.z, t0)
+        try:
+            self.step(msg.header, v.x, v.y, v.z, t0)
+        except Exception as exc:      # a bug must not take the node down: fault, say why
+            self._fault(f'internal error: {exc!r}')
 
     def on_odometry(self, msg):
         """Handle a nav_msgs/Odometry: twist in child_frame_id, rotated into header frame."""
         t0 = time.perf_counter()
+        self.received += 1
+        try:
+            self._odometry(msg, t0)
+        except Exception as exc:      # a bug must not take the node down: fault, say why
+            self._fault(f'internal error: {exc!r}')
+
+    def _odometry(self, msg, t0):
+        """Check the orientation of an Odometry and rotate its twist; then :meth:`step`."""
         v = msg.twist.twist.linear
         q = msg.pose.pose.orientation
-        if self.phase == FAULT or (self.stepper is None and not self.armed
-                                   and not self.auto_deploy):
-            return self.step(msg.header, v.x, v.y, v.z, t0)   # ignored there anyway
+        if self._ignoring():
+            return self.step(msg.header, v.x, v.y, v.z, t0)   # counts it as ignored
         if not (finite3(v.x, v.y, v.z) and finite3(q.x, q.y, q.z) and math.isfinite(q.w)):
-            self._received_in_period += 1
             return self._reject(rules.NON_FINITE, 'non-finite velocity or orientation')
         unit_q = unit_quaternion(q.x, q.y, q.z, q.w)
         if unit_q is None:
-            self._received_in_period += 1
             return self._reject(rules.BAD_ORIENTATION,
                                 f'orientation ({q.x}, {q.y}, {q.z}, {q.w}) is not a unit '
                                 'quaternion')
         x, y, z = rotate(*unit_q, v.x, v.y, v.z)
         self.step(msg.header, x, y, z, t0)
 
+    def _ignoring(self):
+        """Return True if input is ignored now: fault, or waiting with no deploy to come.
+
+        Waiting without deploy means not armed and auto_deploy false, or model parameters
+        that are not valid.
+        """
+        if self.phase == FAULT:
+            return True
+        return self.stepper is None and (
+            self.params is None or not (self.armed or self.auto_deploy))
+
     def step(self, header, x, y, z, t0):
         """Apply the input rules to one velocity (x, y, z) [m/s]; advance and publish."""
-        self._received_in_period += 1
-        if self.phase == FAULT:
-            self.ignored[FAULT] += 1
+        if self._ignoring():
+            self.ignored[self.phase] += 1
             return
         stepper = self.stepper
-        if stepper is None and not (self.armed or self.auto_deploy):
-            self.ignored[WAITING] += 1
-            return
         if not finite3(x, y, z):
             return self._reject(rules.NON_FINITE, f'velocity ({x}, {y}, {z})')
         stamp = header.stamp
@@ -459,7 +476,7 @@ class InflationNode(Node):
         """Publish one DiagnosticArray: phase, counts by reason, compute time, input rate."""
         now = self.get_clock().now()
         elapsed = (now - self._period_start).nanoseconds * 1e-9
-        rate = self._received_in_period / elapsed if elapsed > 0.0 else 0.0
+        rate = (self.received - self._received_at_report) / elapsed if elapsed > 0.0 else 0.0
         status = DiagnosticStatus(name=f'{self.get_name()}: inflation',
                                   hardware_id=self.get_fully_qualified_name())
         status.level, status.message = self._level_and_message()
@@ -472,6 +489,7 @@ class InflationNode(Node):
             ('armed', str(self.armed or (self.stepper is None and self.auto_deploy))),
             ('input topic', self.resolve_topic_name(self._input_topic)),
             ('input frame', self.frame_id or ''),
+            ('received', str(self.received)),
             ('accepted', str(self.accepted)),
             ('rejected', str(sum(self.rejected.values()))),
         ] + [(f'rejected {k}', str(n)) for k, n in self.rejected.items()] + [
@@ -489,7 +507,7 @@ class InflationNode(Node):
         ]
         status.values = [KeyValue(key=k, value=v) for k, v in values]
         self._pub_diag.publish(DiagnosticArray(header=_header(now), status=[status]))
-        self._received_in_period = 0
+        self._received_at_report = self.received
         self._period_start = now
         self._rejected_at_report = sum(self.rejected.values())
         t.clear()
