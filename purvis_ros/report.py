@@ -15,6 +15,7 @@ CSV_COLUMNS = (
     ('riser_force_N', 'riser_force_N'),
     ('line_angle_rad', 'line_angle_rad'),
     ('separation_m', 'separation_m'),
+    ('radial_flux_speed_mps', 'radial_flux_speed_mps'),
 )
 
 

@@ -193,6 +193,16 @@ def relative_axial_speeds(D, W, strict=True):
     return a, b
 
 
+def linear_relative_speeds(D, W):
+    """Return (a, b) = (v_c - v_i, v_c - v_m) for the continuity profile (linear in xi).
+
+    Eq. 17 with incompressibility gives du/dxi = 2 (Rdot_c + lam v_R) / r_c, a constant:
+    the axial velocity is linear along the skirt, its mean (a + b) / 2 = W, and Eq. 19
+    gives a - b = D. So a = W + D / 2, b = W - D / 2 for every state (no quadratic).
+    """
+    return W + 0.5 * D, W - 0.5 * D
+
+
 def fluid_velocities(R_c, Rdot_c, v_c, p_x, p_r, lam, strict=True):
     """Captured-air velocities from the states, Eqs. 29 (corrected), 27 (rederived), 16.
 
@@ -261,7 +271,8 @@ def loadings(Rdot_c, v_c, v_i, v_m, v_R, alpha_max=ALPHA_STALL):
             _QUARTER_PI * vc * vc)
 
 
-def porous_terms(R_c, Rdot_c, v_c, p_x, p_r, lam, alpha_max=ALPHA_STALL, strict=True):
+def porous_terms(R_c, Rdot_c, v_c, p_x, p_r, lam, alpha_max=ALPHA_STALL, strict=True,
+                 profile='bernoulli'):
     """All captured-air terms for one right-hand-side evaluation (hot path).
 
     Velocities: ``fluid_velocities``.  Pressures: ``pressure_functions``.  Loadings:
@@ -285,7 +296,10 @@ def porous_terms(R_c, Rdot_c, v_c, p_x, p_r, lam, alpha_max=ALPHA_STALL, strict=
     vol = R_s * R_c2
     U = 1.5 * p_r / vol
     v_R = (U - Rdot_c) / lam
-    a, b = relative_axial_speeds(2.0 * R_s * U / R_c, v_c - p_x / vol, strict)
+    if profile == 'linear':
+        a, b = linear_relative_speeds(2.0 * R_s * U / R_c, v_c - p_x / vol)
+    else:
+        a, b = relative_axial_speeds(2.0 * R_s * U / R_c, v_c - p_x / vol, strict)
     vc = v_c + Rdot_c
     c = (b + Rdot_c) / lam
     v_i = v_c - a

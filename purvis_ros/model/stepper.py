@@ -13,13 +13,18 @@ Integration is classical fourth-order Runge-Kutta on plain floats with a fixed s
 longer than ``max_step_tau`` and a fifth of the period of the line-spring mode.
 """
 
+import functools
 import math
 from typing import NamedTuple
 
-from . import solid
+from . import porous, solid
 from .dynamics import canopy_acceleration, forebody_acceleration, radial_acceleration
 from .lines import line_geometry, line_tension
 from .parameters import Parameters, Scales, groups
+
+
+#: Axial velocity profile of the captured air in the porous model (docs/model.md, C8).
+PROFILE = 'bernoulli'
 
 
 class ModelDomainError(ArithmeticError):
@@ -47,6 +52,7 @@ class Estimate(NamedTuple):
     canopy_speed_mps: float       # u_c, skirt (inlet) speed [m/s]
     line_angle_rad: float         # Psi, line to axis (Eq. 13) [rad]
     separation_m: float           # x_B - x_c [m]
+    radial_flux_speed_mps: float  # u_R, air through the skirt pores (porous; Eq. 29) [m/s]
 
 
 def _rk4(rates, y, h, args):
@@ -77,6 +83,26 @@ def solid_rates(y, dt, g, G0, dG, dv_B):
     return [Rdot, Rddot, vdot_c, v_B - v_c, dv_B]
 
 
+def porous_rates(y, dt, g, G0, dG, dv_B, profile=PROFILE):
+    """Return dy/dtau of the porous-canopy system (Eqs. 10-15 with Eqs. 16-29, 34, 37-40).
+
+    As :func:`solid_rates`, with the air momenta p_x, p_r as states 5 and 6 and the
+    loadings and momentum rates of :func:`purvis_ros.model.porous.porous_terms`.
+    """
+    R_c, Rdot, v_c, X, v_B, p_x, p_r = y
+    G = G0 + dG * dt
+    length, sin_psi, cos_psi = line_geometry(R_c, X)
+    sigma = line_tension(length, g.L0, g.kappa)
+    air = porous.porous_terms(R_c, Rdot, v_c, p_x, p_r, g.lam, profile=profile)
+    lam_bar = 1.0 - g.lam
+    Rddot = radial_acceleration(R_c, Rdot, air.dQ_i, air.dQ_s, sigma, sin_psi, lam_bar,
+                                g.mu, g.eta_L)
+    vdot_c = canopy_acceleration(R_c, Rdot, Rddot, air.dQ_c, sigma, cos_psi, lam_bar, g.mu, G)
+    if dv_B is None:
+        dv_B = forebody_acceleration(vdot_c, sigma, cos_psi, g.mu, g.eta_L, g.eta_B, G)
+    return [Rdot, Rddot, vdot_c, v_B - v_c, dv_B, air.dp_x, air.dp_r]
+
+
 def initial_state(g, speed_ratio):
     """Return the state at line stretch: lines just taut, canopy at rest radially.
 
@@ -84,7 +110,10 @@ def initial_state(g, speed_ratio):
     X = sqrt(L0^2 - R0^2), so that S_LL = S_LL0 and sigma = 0.
     """
     X0 = math.sqrt(g.L0 * g.L0 - g.R0 * g.R0)
-    return [g.R0, 0.0, speed_ratio, X0, 1.0]
+    y = [g.R0, 0.0, speed_ratio, X0, 1.0]
+    if g.lam > 0.0:
+        y += porous.initial_momenta(g.R0, 0.0, speed_ratio, speed_ratio, g.lam)
+    return y
 
 
 def line_mode_step(g, free):
@@ -113,8 +142,6 @@ class Stepper:
 
     def __init__(self, params: Parameters, free_forebody: bool = True):
         """Set the state to line stretch (see :func:`initial_state`)."""
-        if params.porosity > 0.0:
-            raise NotImplementedError('porous canopies are not implemented yet')
         self.params = params
         self.free = free_forebody
         self.scales = Scales.of(params)
@@ -123,7 +150,10 @@ class Stepper:
         self.y = initial_state(self.g, params.initial_speed_ratio)
         self.G = self.g.G
         self.h_max = min(params.max_step_tau, line_mode_step(self.g, free_forebody))
+        self.profile = PROFILE
         self.rates = solid_rates
+        if params.porosity > 0.0:
+            self.rates = functools.partial(porous_rates, profile=self.profile)
 
     @property
     def time_s(self):
@@ -170,6 +200,8 @@ class Stepper:
         t = tau * self.scales.time
         try:
             y_new = _rk4(self.rates, y, h, args)
+        except porous.PorousFlowError as exc:
+            raise ModelDomainError(exc.quantity, exc.value, t, exc.reason) from exc
         except (ZeroDivisionError, OverflowError, ValueError) as exc:
             raise ModelDomainError('state', y, t, f'{type(exc).__name__}: {exc}') from exc
         t_new = (tau + h) * self.scales.time
@@ -186,16 +218,23 @@ class Stepper:
         sc, g = self.scales, self.g
         length, sin_psi, cos_psi = line_geometry(R_c, X)
         sigma = line_tension(length, g.L0, g.kappa)
-        dQ_c = solid.loadings(R_c, Rdot, v_c)[2]
+        v_R = 0.0
+        if g.lam > 0.0:
+            air = porous.porous_terms(R_c, Rdot, v_c, self.y[5], self.y[6], g.lam,
+                                      profile=self.profile)
+            dQ_c, v_R = air.dQ_c, air.v_R
+        else:
+            dQ_c = solid.loadings(R_c, Rdot, v_c)[2]
         return Estimate(
             time_s=self.time_s,
             canopy_radius_m=R_c * sc.length,
             radial_rate_mps=Rdot * sc.speed,
             line_tension_N=sigma * sc.force,
             riser_force_N=sigma * cos_psi * sc.force,
-            drag_N=R_c * R_c * dQ_c * sc.force,
+            drag_N=(1.0 - g.lam) * R_c * R_c * dQ_c * sc.force,
             forebody_speed_mps=v_B * sc.speed,
             canopy_speed_mps=v_c * sc.speed,
             line_angle_rad=math.atan2(sin_psi, cos_psi),
             separation_m=X * sc.length,
+            radial_flux_speed_mps=v_R * sc.speed,
         )
