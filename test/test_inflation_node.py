@@ -112,8 +112,12 @@ class Rig:
         """
         node = self.node
         received, accepted = node.received, node.accepted
-        self.input.publish(msg if msg is not None else self.message(ns, v, frame))
-        assert spin_until(self.ex, lambda: node.received > received), 'input not delivered'
+        msg = msg if msg is not None else self.message(ns, v, frame)
+        for _ in range(10):       # best effort: repeat only what the node did not get
+            self.input.publish(msg)
+            if spin_until(self.ex, lambda: node.received > received, timeout=0.5):
+                break
+        assert node.received == received + 1, 'input not delivered once'
         assert spin_until(self.ex, lambda: self.outputs() == node.accepted), 'outputs missing'
         return node.accepted > accepted
 
