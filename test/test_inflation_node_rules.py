@@ -1,0 +1,70 @@
+"""inflation_node's input rules and parameter tables on plain numbers (no DDS)."""
+
+import math
+
+import pytest
+
+from purvis_ros import node_rules as rules
+from purvis_ros.config import NODE_KEYS, model_values, read_file
+from purvis_ros.model.parameters import SPECS
+from purvis_ros.ros_params import NODE_PARAM_NAMES, default_config_path, model_defaults
+
+from conftest import REPO
+
+
+@pytest.mark.parametrize('v, phi', [
+    ((0.0, 0.0, -50.0), 0.0),                  # straight down (REP 103: z up)
+    ((15.0, 0.0, 0.0), math.pi / 2),           # horizontal
+    ((0.0, -3.0, 3.0), 3 * math.pi / 4),       # climbing at 45 deg
+    ((0.0, 0.0, 2.0), math.pi),                # straight up
+])
+def test_speed_and_gravity_angle_of_a_z_up_velocity(v, phi):
+    speed, angle, unit = rules.speed_and_angle(*v)
+    assert speed == pytest.approx(math.dist(v, (0, 0, 0)))
+    assert angle == pytest.approx(phi, abs=1e-15)
+    assert unit == pytest.approx([c / speed for c in v])
+
+
+def test_zero_velocity_has_no_direction():
+    assert rules.speed_and_angle(0.0, 0.0, 0.0) == (0.0, None, None)
+
+
+def test_rotation_by_quaternions():
+    s = math.sqrt(0.5)
+    assert rules.rotate(0.0, 0.0, s, s, 1.0, 0.0, 0.0) == pytest.approx((0.0, 1.0, 0.0))
+    assert rules.rotate(0.0, s, 0.0, s, 50.0, 0.0, 0.0) == pytest.approx((0.0, 0.0, -50.0))
+    assert rules.rotate(0.0, 0.0, 0.0, 1.0, 1.0, 2.0, 3.0) == (1.0, 2.0, 3.0)
+    assert rules.rotate(1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0) == pytest.approx((0.0, -1.0, -1.0))
+
+
+def test_unit_quaternion_tolerance():
+    assert rules.unit_quaternion(0.0, 0.0, 0.0, 1.004) == pytest.approx((0, 0, 0, 1))
+    assert rules.unit_quaternion(0.0, 0.0, 0.0, 0.9) is None        # |q|^2 - 1 = -0.19
+    assert rules.unit_quaternion(0.0, 0.0, 0.0, 0.0) is None
+    assert rules.unit_quaternion(math.nan, 0.0, 0.0, 1.0) is None
+
+
+def test_stamps_are_exact_integer_nanoseconds():
+    assert rules.stamp_ns(1_700_000_000, 999_999_999) == 1_700_000_000_999_999_999
+    assert rules.stamp_ns(0, 0) == 0
+
+
+def test_throttle_reports_suppressed_counts():
+    t = rules.Throttle(5.0)
+    assert t.due('a', 0.0) == 1
+    assert [t.due('a', x) for x in (1.0, 2.0, 3.0)] == [0, 0, 0]
+    assert t.due('b', 3.0) == 1                                     # per reason
+    assert t.due('a', 5.0) == 4                                     # 3 suppressed + this
+
+
+def test_node_parameters_are_known_to_the_config_reader():
+    assert set(NODE_PARAM_NAMES) <= NODE_KEYS
+
+
+def test_defaults_are_the_full_scale_config():
+    assert default_config_path().name == 'full_scale_solid.yaml'
+    values, problem = model_defaults()
+    assert problem == ''
+    shipped = model_values(read_file(REPO / 'config' / 'full_scale_solid.yaml'))
+    assert {k: values[k] for k in shipped} == shipped
+    assert set(values) == {spec.key for spec in SPECS}
