@@ -1,0 +1,415 @@
+"""``purvis-demo``: the closed-loop HIL demo, ``inflation_node`` and ``forebody_sim`` over DDS.
+
+Starts the two nodes as processes (their console scripts, each with ``--ros-args
+--params-file <config>``) in a DDS domain of their own on localhost, records their
+outputs from this process, shows progress, stops both with SIGINT, writes a CSV and a PNG
+of the run and compares it with the offline coupled simulation (``purvis-simulate``, free
+forebody, Eq. 15) on the same config. :func:`emulate` is the same closed loop without DDS
+(the node's stepper and the simulator's point mass in one loop): the run over DDS must
+equal it to the last bit, which shows the loop is deterministic. See docs/demo.md.
+"""
+
+import argparse
+import dataclasses
+import os
+import random
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .config import ConfigError, load
+from .forebody_sim import PointMass, initial_velocity
+from .model.parameters import ParameterError
+from .model.simulate import SimulationResult, simulate
+from .model.stepper import Stepper
+from .node_rules import speed_and_angle
+
+#: Columns of a closed-loop record, Estimate field names where one exists.
+COLUMNS = ('time_s', 'canopy_radius_m', 'line_tension_N', 'drag_N', 'riser_force_N',
+           'forebody_speed_mps')
+DEFAULT_CONFIG = 'config/full_scale_solid.yaml'
+START_NS = 1_000_000_000      # forebody_sim's default start_time: 1 s
+
+
+class DemoError(RuntimeError):
+    """The demo could not run to the end; the message says what went wrong."""
+
+
+def dt_ns_of(rate_hz):
+    """Return the state step [ns] forebody_sim uses at ``rate_hz``."""
+    return max(1, round(1e9 / rate_hz))
+
+
+def emulate(params, duration_s, rate_hz, hold='linear'):
+    """Run the closed loop without DDS: the node's arithmetic and forebody_sim's, in turn.
+
+    At each state k the inflation model (prescribed forebody speed, re-based at line
+    stretch on the measured speed and angle, as ``inflation_node`` does) is advanced to
+    t_k and its riser force is fed to the point mass, held by ``hold`` over the step.
+    Returns {column: array} (see :data:`COLUMNS`).
+    """
+    dt_ns = dt_ns_of(rate_hz)
+    dt = dt_ns * 1e-9
+    last_k = int(np.ceil(duration_s / dt - 1e-9))
+    body = PointMass(params.forebody_mass, params.gravity, [0.0, 0.0, 1000.0],
+                     initial_velocity(params.forebody_speed, params.gravity_angle, 0.0), hold)
+    rows, stepper = [], None
+    for k in range(last_k + 1):
+        speed, phi, unit = speed_and_angle(*body.velocity)
+        if stepper is None:
+            stepper = Stepper(dataclasses.replace(params, forebody_speed=speed,
+                                                  gravity_angle=phi), free_forebody=False)
+            est = stepper.estimate()
+        else:
+            est = stepper.advance(dt, forebody_speed=speed, gravity_angle=phi)
+        force = [-est.riser_force_N * u for u in unit]
+        rows.append((k * dt, est.canopy_radius_m, est.line_tension_N, est.drag_N,
+                     est.riser_force_N, speed))
+        if k < last_k:
+            body.step(dt, force)
+    return {name: np.array(col) for name, col in zip(COLUMNS, zip(*rows))}
+
+
+def summarize(params, columns):
+    """Return the :class:`Summary` of a closed-loop record (free forebody, as offline)."""
+    return SimulationResult(params, True, dict(columns)).summary()
+
+
+def compare(closed, offline):
+    """Return [(figure, closed value, offline value, difference text)] of two summaries."""
+    def pair(name, a, b, unit, scale, pct):
+        if a is None or b is None:
+            return (name, a, b, 'not comparable')
+        diff = (a - b) * scale
+        text = f'{diff:+.3f} {unit}'
+        if pct:
+            text += f' ({100.0 * (a - b) / b:+.3f} %)'
+        return (name, a, b, text)
+    return [
+        pair('peak tension [N]', closed.peak_tension_N, offline.peak_tension_N, 'N', 1.0, True),
+        pair('peak time [s]', closed.peak_tension_time_s, offline.peak_tension_time_s, 'ms',
+             1e3, False),
+        pair('fill time [s]', closed.fill_time_s, offline.fill_time_s, 'ms', 1e3, False),
+    ]
+
+
+# -- processes -------------------------------------------------------------------------
+
+def executable(name):
+    """Return the command of a console script: beside this interpreter, else on PATH."""
+    beside = Path(sys.executable).parent / name
+    if beside.exists():
+        return [str(beside)]
+    found = shutil.which(name)
+    if found:
+        return [found]
+    return [sys.executable, '-m', f'purvis_ros.{name}']
+
+
+def demo_environment(domain_id=None):
+    """Set this process's DDS environment (inherited by the nodes); return the domain id."""
+    if domain_id is None:
+        domain_id = random.randint(150, 230)
+    os.environ['ROS_DOMAIN_ID'] = str(domain_id)
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    os.environ.pop('ROS_LOCALHOST_ONLY', None)
+    os.environ.pop('ROS_STATIC_PEERS', None)
+    os.environ.setdefault('RMW_IMPLEMENTATION', 'rmw_fastrtps_cpp')
+    return domain_id
+
+
+def start(name, config, params, log_dir, env=None, command=None):
+    """Start the console script ``name`` with the params file and ``-p`` ``params``."""
+    cmd = list(command or executable(name)) + ['--ros-args', '--params-file', str(config)]
+    for key, value in params.items():
+        cmd += ['-p', f'{key}:={value}']
+    log = open(Path(log_dir) / f'{name}.log', 'w', encoding='utf-8')
+    proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env)
+    proc.log_file = log
+    return proc
+
+
+def stop(proc, timeout=10.0):
+    """Stop ``proc`` with SIGINT and wait; return its exit status (killed: -9)."""
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+        try:
+            proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+            return -9
+    proc.log_file.close()
+    return proc.returncode
+
+
+def log_tail(proc, lines=15):
+    """Return the last ``lines`` of a process's log file."""
+    proc.log_file.flush()
+    text = Path(proc.log_file.name).read_text(encoding='utf-8', errors='replace')
+    return '\n'.join(text.splitlines()[-lines:])
+
+
+# -- recording -------------------------------------------------------------------------
+
+def make_recorder(context):
+    """Return a node recording the closed loop's topics (created in ``context``)."""
+    from diagnostic_msgs.msg import DiagnosticArray
+    from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from std_msgs.msg import Float64
+
+    import rclpy
+
+    node = rclpy.create_node('purvis_demo_recorder', context=context)
+    qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+    node.record = {'radius': [], 'tension': [], 'drag': [], 'riser': [], 'twist': {}}
+    node.sim_done = None
+
+    def ns(header):
+        return header.stamp.sec * 1_000_000_000 + header.stamp.nanosec
+
+    rec = node.record
+    node.create_subscription(Float64, 'canopy/radius', lambda m: rec['radius'].append(m.data),
+                             qos)
+    node.create_subscription(Float64, 'lines/tension',
+                             lambda m: rec['tension'].append(m.data), qos)
+    node.create_subscription(Vector3Stamped, 'canopy/drag', lambda m: rec['drag'].append(
+        (ns(m.header), m.vector.x, m.vector.y, m.vector.z)), qos)
+    node.create_subscription(WrenchStamped, 'forebody/riser_force', lambda m: rec['riser'].append(
+        (ns(m.header), m.wrench.force.x, m.wrench.force.y, m.wrench.force.z)), qos)
+    node.create_subscription(TwistStamped, 'forebody/twist', lambda m: rec['twist'].__setitem__(
+        ns(m.header), (m.twist.linear.x, m.twist.linear.y, m.twist.linear.z)), qos)
+
+    def on_diagnostics(msg):
+        for status in msg.status:
+            if status.name.startswith('forebody_sim') and status.message.startswith('done'):
+                values = {kv.key: kv.value for kv in status.values}
+                node.sim_done = (int(values['state']), status.message)
+    node.create_subscription(DiagnosticArray, '/diagnostics', on_diagnostics, 10)
+    return node
+
+
+def outputs_matched(node):
+    """Return True when the recorder's four output subscriptions see a publisher each."""
+    return all(node.count_publishers(t) > 0 for t in
+               ('canopy/radius', 'lines/tension', 'canopy/drag', 'forebody/riser_force'))
+
+
+def columns_of(record, dt_ns, start_ns=START_NS):
+    """Return {column: array} from a recorder's record; raise DemoError on a gap."""
+    n = len(record['riser'])
+    counts = {k: len(record[k]) for k in ('radius', 'tension', 'drag')}
+    if any(c != n for c in counts.values()):
+        raise DemoError(f'messages lost: {n} riser forces but {counts}')
+    stamps = np.array([r[0] for r in record['riser']], dtype=np.int64)
+    expected = start_ns + dt_ns * np.arange(n, dtype=np.int64)
+    if not np.array_equal(stamps, expected):
+        raise DemoError('riser-force stamps are not t_0 + k dt: messages lost or reordered')
+    missing = [s for s in stamps if int(s) not in record['twist']]
+    if missing:
+        raise DemoError(f'{len(missing)} twists missing from the record (first {missing[0]})')
+    riser = np.array([r[1:] for r in record['riser']])
+    drag = np.array([d[1:] for d in record['drag']])
+    v = np.array([record['twist'][int(s)] for s in stamps])
+    return {
+        'time_s': (stamps - start_ns) * 1e-9,
+        'canopy_radius_m': np.array(record['radius']),
+        'line_tension_N': np.array(record['tension']),
+        'drag_N': np.linalg.norm(drag, axis=1),
+        'riser_force_N': np.linalg.norm(riser, axis=1),
+        'forebody_speed_mps': np.linalg.norm(v, axis=1),
+    }
+
+
+def run_closed_loop(config, duration_s, rate_hz, hold='linear', log_dir='out',
+                    progress=None, progress_every_s=0.1, wall_timeout_s=300.0,
+                    commands=None):
+    """Run both nodes on ``config`` until forebody_sim is done; return (columns, info).
+
+    The DDS environment must already be set (:func:`demo_environment`); the nodes inherit
+    it. ``progress(t, radius, tension)`` is called about every ``progress_every_s``
+    simulated. ``commands`` may map a node name to its command (default: the console
+    script). Both nodes are stopped with SIGINT; a non-zero exit status is an error.
+    """
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
+
+    Path(log_dir).mkdir(parents=True, exist_ok=True)
+    commands = commands or {}
+    context = Context()
+    rclpy.init(context=context)
+    executor = SingleThreadedExecutor(context=context)
+    recorder = make_recorder(context)
+    executor.add_node(recorder)
+    procs = {}
+    info = {'wall_s': None}
+    try:
+        procs['inflation_node'] = start('inflation_node', config, {'use_sim_time': 'true'},
+                                        log_dir, command=commands.get('inflation_node'))
+        _spin_until(executor, lambda: outputs_matched(recorder), 30.0, procs,
+                    'inflation_node outputs to appear')
+        sim_params = {'rate': float(rate_hz), 'duration': float(duration_s),
+                      'force_hold': hold, 'publish_clock': 'true', 'min_subscribers': 2}
+        t0 = time.monotonic()
+        procs['forebody_sim'] = start('forebody_sim', config, sim_params, log_dir,
+                                      command=commands.get('forebody_sim'))
+        rec = recorder.record
+        shown = [-1]
+
+        def done():
+            n = min(len(rec['radius']), len(rec['tension']))
+            if progress is not None and n:
+                k = int((n - 1) * dt_ns_of(rate_hz) * 1e-9 / progress_every_s + 1e-9)
+                if k > shown[0]:
+                    shown[0] = k
+                    progress((n - 1) * dt_ns_of(rate_hz) * 1e-9, rec['radius'][n - 1],
+                             rec['tension'][n - 1])
+            return recorder.sim_done is not None and \
+                len(rec['riser']) >= recorder.sim_done[0] + 1 and \
+                min(len(rec['radius']), len(rec['tension']), len(rec['drag'])) >= \
+                recorder.sim_done[0] + 1
+        _spin_until(executor, done, wall_timeout_s, procs, 'forebody_sim to finish')
+        info['wall_s'] = time.monotonic() - t0
+        info['sim_done'] = recorder.sim_done[1]
+        columns = columns_of(rec, dt_ns_of(rate_hz))
+    finally:
+        info['exit'] = {name: stop(p) for name, p in procs.items()}
+        executor.shutdown(timeout_sec=1.0)
+        recorder.destroy_node()
+        rclpy.try_shutdown(context=context)
+    bad = {name: rc for name, rc in info['exit'].items() if rc != 0}
+    if bad:
+        raise DemoError(f'a node did not exit cleanly on SIGINT: {bad} (logs in {log_dir})')
+    return columns, info
+
+
+def _spin_until(executor, predicate, timeout, procs, what):
+    """Spin until ``predicate()``; raise DemoError on timeout or when a node has died."""
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        for name, proc in procs.items():
+            if proc.poll() is not None:
+                raise DemoError(f'{name} exited ({proc.returncode}) while waiting for {what}:'
+                                f'\n{log_tail(proc)}')
+        if time.monotonic() > deadline:
+            raise DemoError(f'timed out after {timeout:g} s waiting for {what}')
+        executor.spin_once(timeout_sec=0.05)
+
+
+# -- output ----------------------------------------------------------------------------
+
+def write_outputs(out_dir, closed, offline, summary, title):
+    """Write closed_loop.csv and closed_loop.png (closed loop against offline) to out_dir."""
+    from .report import write_csv
+
+    out = Path(out_dir)
+    write_csv(out / 'closed_loop.csv', closed)
+    plot(out / 'closed_loop.png', closed, offline, summary, title)
+    return out / 'closed_loop.csv', out / 'closed_loop.png'
+
+
+def plot(path, closed, offline, summary, title):
+    """Plot radius, tension and forebody speed of the closed loop over the offline run."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 7))
+    rows = (('canopy_radius_m', 'canopy radius [m]', 1.0),
+            ('line_tension_N', 'line tension [kN]', 1e-3),
+            ('forebody_speed_mps', 'forebody speed [m/s]', 1.0))
+    for ax, (name, label, scale) in zip(axes, rows):
+        ax.plot(offline['time_s'], offline[name] * scale, color='0.6', lw=3,
+                label='offline coupled (Eq. 15)')
+        ax.plot(closed['time_s'], closed[name] * scale, color='C0', lw=1,
+                label='closed loop over DDS')
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    axes[1].plot([summary.peak_tension_time_s], [summary.peak_tension_N * 1e-3], 'v',
+                 color='C3', label=f'peak {summary.peak_tension_N * 1e-3:.3f} kN at '
+                 f'{summary.peak_tension_time_s:.3f} s')
+    if summary.fill_time_s is not None:
+        axes[0].axvline(summary.fill_time_s, color='C3', ls=':', lw=1,
+                        label=f'fill time {summary.fill_time_s:.3f} s')
+    for ax in axes:
+        ax.legend(loc='best', fontsize='small')
+    axes[-1].set_xlabel('time since line stretch [s]')
+    fig.suptitle(title, fontsize='medium')
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+
+
+def summary_lines(closed_summary, offline_summary, emulated_gap, info, rate_hz, hold):
+    """Return the printable summary of the run."""
+    rows = compare(closed_summary, offline_summary)
+    lines = [f'closed loop: {rate_hz:g} Hz, force hold {hold}, '
+             f'{info["wall_s"]:.2f} s wall; forebody_sim {info["sim_done"]}',
+             f'{"":18}{"closed loop":>14}{"offline":>14}  difference']
+    for name, a, b, diff in rows:
+        fa = 'n/a' if a is None else f'{a:.6g}'
+        fb = 'n/a' if b is None else f'{b:.6g}'
+        lines.append(f'{name:18}{fa:>14}{fb:>14}  {diff}')
+    lines.append(f'closed loop over DDS vs the same loop without DDS (emulate): largest '
+                 f'tension difference {emulated_gap:.3g} N')
+    return lines
+
+
+def parse_args(argv):
+    """Parse the command line."""
+    ap = argparse.ArgumentParser(prog='purvis-demo', description=__doc__.splitlines()[0])
+    ap.add_argument('config', nargs='?', default=DEFAULT_CONFIG,
+                    help=f'params file of both nodes (default {DEFAULT_CONFIG})')
+    ap.add_argument('--duration', type=float, default=1.5,
+                    help='simulated time after line stretch [s] (default 1.5)')
+    ap.add_argument('--rate', type=float, default=1000.0,
+                    help='forebody_sim state rate [Hz] (default 1000)')
+    ap.add_argument('--hold', choices=('linear', 'zoh'), default='linear',
+                    help='forebody_sim force hold over a step (default linear)')
+    ap.add_argument('--out', default='out', help='output directory (default out/)')
+    ap.add_argument('--domain-id', type=int, default=None,
+                    help='ROS_DOMAIN_ID (default: random in 150..230)')
+    return ap.parse_args(argv)
+
+
+def main(argv=None):
+    """Run the demo; return the exit status (0 ok, 1 failed run, 2 bad input)."""
+    args = parse_args(argv)
+    try:
+        params, _ = load(args.config)
+    except (ConfigError, ParameterError) as exc:
+        print(f'purvis-demo: error: {exc}', file=sys.stderr)
+        return 2
+    domain = demo_environment(args.domain_id)
+    print(f'purvis-demo: inflation_node + forebody_sim on {args.config}, ROS_DOMAIN_ID '
+          f'{domain}, localhost; {args.duration:g} s simulated at {args.rate:g} Hz')
+
+    def progress(t, r, tension):
+        print(f'  t = {t:6.3f} s   radius {r:7.4f} m   tension {tension:9.1f} N', flush=True)
+    try:
+        closed, info = run_closed_loop(args.config, args.duration, args.rate, args.hold,
+                                       log_dir=args.out, progress=progress)
+    except DemoError as exc:
+        print(f'purvis-demo: error: {exc}', file=sys.stderr)
+        return 1
+    offline = simulate(params, args.duration)
+    emulated = emulate(params, args.duration, args.rate, args.hold)
+    gap = float(np.max(np.abs(emulated['line_tension_N'] - closed['line_tension_N'])))
+    s_closed, s_offline = summarize(params, closed), offline.summary()
+    title = f'{Path(args.config).name}: closed loop ({args.rate:g} Hz) vs offline'
+    csv_path, png_path = write_outputs(args.out, closed, offline.columns, s_closed, title)
+    for line in summary_lines(s_closed, s_offline, gap, info, args.rate, args.hold):
+        print(line)
+    print(f'wrote {csv_path} and {png_path}; node logs in {args.out}/')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
