@@ -196,9 +196,13 @@ def main():
         except NotImplementedError as exc:
             print(f'note: {name}: skipped, the stepper says: {exc}\n')
             continue
-        if math.isfinite(params.forebody_mass):
-            case(name, params, infinite_mass=False)
-        case(name, params, infinite_mass=True)
+        modes = (False, True) if math.isfinite(params.forebody_mass) else (True,)
+        for infinite_mass in modes:
+            try:
+                case(name, params, infinite_mass)
+            except (ArithmeticError, ValueError, RuntimeError) as exc:
+                print(f'\n{name}, infinite_mass={infinite_mass}: FAILED: '
+                      f'{type(exc).__name__}: {str(exc)[:200]}\n')
 
 
 if __name__ == '__main__':

@@ -1,0 +1,340 @@
+"""Latency, loss, CPU and memory of inflation_node against an echo node, in one run.
+
+This process is the driver. For each input rate (100 Hz, then 1 kHz) it starts, in turn and
+for a few rounds, (a) the echo node (``bench/echo_node.py``: the same interface, no model) and
+(b) ``inflation_node --ros-args --params-file config/full_scale_solid.yaml``, each as its
+own process, and for each:
+
+* publishes geometry_msgs/TwistStamped on ``forebody/twist`` (sensor-data QoS) from a thread
+  on absolute deadlines at the rate: 50 m/s straight down, (0, 0, -50) m/s in frame
+  ``world``, stamped with the time of publication; the first deploys the inflation node;
+* subscribes the four outputs and matches ``forebody/riser_force`` (published last) to its
+  input by stamp: input-to-last-output latency (p50, p99, max) and messages lost (inputs
+  without an answer one second after the stream ends);
+* samples the node process's CPU share (utime + stime from /proc/<pid>/stat over the
+  measured window, in % of one core) and resident memory (VmRSS and VmHWM from
+  /proc/<pid>/status, at the end of the window);
+* stops the node with SIGINT and checks that it exits.
+
+The first ``--warmup`` seconds of each stream (the inflation node's line stretch and start of
+inflation included) are sent but not counted. The driver's subscriptions are raw (no
+deserialization) so that the driver itself stays cheap at 1 kHz. Every process runs with the
+driver's own ``ROS_DOMAIN_ID`` (random in 150..230 unless given) and
+``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``. Executors are SingleThreadedExecutor.
+
+Run: ``python bench/latency.py [--seconds 5] [--rounds 3] [--rates 100 1000]``.
+"""
+
+import argparse
+import os
+import random
+import signal
+import struct
+import subprocess
+import sys
+import threading
+import time
+
+from common import REPO, print_machine, stats
+
+CLK_TCK = os.sysconf('SC_CLK_TCK')
+PAGE = os.sysconf('SC_PAGE_SIZE')
+PARAMS_FILE = os.path.join(REPO, 'config', 'full_scale_solid.yaml')
+ECHO = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'echo_node.py')
+OUTPUTS = ('canopy/radius', 'lines/tension', 'canopy/drag', 'forebody/riser_force')
+DRAIN_S = 1.0
+STAMP = struct.Struct('<iI')   # builtin_interfaces/Time in little-endian CDR
+DISCOVERY_TIMEOUT_S = 30.0
+
+
+def cpu_seconds(pid):
+    """Return utime + stime [s] of process ``pid`` (/proc/<pid>/stat fields 14, 15)."""
+    with open(f'/proc/{pid}/stat', encoding='ascii') as stream:
+        fields = stream.read().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / CLK_TCK
+
+
+def memory_mib(pid):
+    """Return (VmRSS, VmHWM) [MiB] of process ``pid`` from /proc/<pid>/status."""
+    out = {}
+    with open(f'/proc/{pid}/status', encoding='ascii') as stream:
+        for line in stream:
+            key, _, value = line.partition(':')
+            if key in ('VmRSS', 'VmHWM'):
+                out[key] = int(value.split()[0]) / 1024.0
+    return out.get('VmRSS', float('nan')), out.get('VmHWM', float('nan'))
+
+
+def node_commands(python, profile_dir=None):
+    """Return {name: argv} of the two nodes under test (under cProfile with a directory)."""
+    exe = os.path.join(os.path.dirname(python), 'inflation_node')
+    node = [exe] if os.access(exe, os.X_OK) else [python, '-m', 'purvis_ros.inflation_node']
+    echo = [python, ECHO]
+    if profile_dir:
+        os.makedirs(profile_dir, exist_ok=True)
+        node = [python, '-m', 'cProfile', '-o', os.path.join(profile_dir, 'inflation_node.prof'),
+                '-m', 'purvis_ros.inflation_node']
+        echo = [python, '-m', 'cProfile', '-o', os.path.join(profile_dir, 'echo.prof'), ECHO]
+    return {
+        'echo': echo,
+        'inflation_node': node + ['--ros-args', '--params-file', PARAMS_FILE],
+    }
+
+
+class Driver:
+    """The driver's rclpy node: the input publisher and the four output subscriptions."""
+
+    def __init__(self):
+        """Create the node, its publisher and subscriptions, and an executor."""
+        import rclpy
+        from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+        from std_msgs.msg import Float64
+
+        rclpy.init()
+        self.rclpy = rclpy
+        self.node = rclpy.create_node('latency_driver')
+        self.executor = SingleThreadedExecutor()
+        self.executor.add_node(self.node)
+        self.msg = TwistStamped()
+        self.msg.header.frame_id = 'world'
+        self.msg.twist.linear.z = -50.0
+        self.pub = self.node.create_publisher(TwistStamped, 'forebody/twist',
+                                              qos_profile_sensor_data)
+        qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+        types = (Float64, Float64, Vector3Stamped, WrenchStamped)
+        self.subs = []
+        for topic, kind in zip(OUTPUTS, types):
+            cb = self.on_riser if topic == OUTPUTS[-1] else self._counter(topic)
+            self.subs.append(self.node.create_subscription(kind, topic, cb, qos, raw=True))
+        self.reset()
+
+    def reset(self):
+        """Forget the previous stream."""
+        self.sent = {}          # stamp [ns] -> perf_counter_ns at publish, counted only
+        self.latency_us = []
+        self.counts = dict.fromkeys(OUTPUTS, 0)
+        self.n_sent = 0
+        self.counting = False
+
+    def _counter(self, topic):
+        """Return a callback counting the messages of ``topic``."""
+        def count(_msg):
+            self.counts[topic] += 1
+        return count
+
+    def on_riser(self, data):
+        """Match the last output to its input by stamp: one latency sample.
+
+        The subscriptions are raw (serialized CDR, not deserialized: the driver must stay
+        cheap at 1 kHz); the stamp follows the 4-byte encapsulation header.
+        """
+        now = time.perf_counter_ns()
+        self.counts[OUTPUTS[-1]] += 1
+        sec, nanosec = STAMP.unpack_from(data, 4)
+        sent = self.sent.pop(sec * 1_000_000_000 + nanosec, None)
+        if sent is not None:
+            self.latency_us.append((now - sent) / 1e3)
+
+    def publish(self):
+        """Publish one input stamped now (the publisher thread)."""
+        ns = time.time_ns()
+        stamp = self.msg.header.stamp
+        stamp.sec, stamp.nanosec = divmod(ns, 1_000_000_000)
+        self.pub.publish(self.msg)
+        if self.counting:
+            self.sent[ns] = time.perf_counter_ns()
+            self.n_sent += 1
+
+    def spin_for(self, seconds):
+        """Spin the executor for ``seconds``."""
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=min(0.05, max(0.0, end - time.monotonic())))
+
+    def matched(self):
+        """Return True when the node under test is matched on all five topics."""
+        return self.pub.get_subscription_count() > 0 and all(
+            self.node.count_publishers(topic) > 0 for topic in OUTPUTS)
+
+    def wait_until(self, predicate, what):
+        """Spin until ``predicate()`` holds; raise after DISCOVERY_TIMEOUT_S."""
+        end = time.monotonic() + DISCOVERY_TIMEOUT_S
+        while not predicate():
+            if time.monotonic() > end:
+                raise RuntimeError(f'timed out waiting for {what}')
+            self.spin_for(0.05)
+
+    def publish_loop(self, rate_hz, stop):
+        """Publish at ``rate_hz`` on absolute deadlines until ``stop`` is set (a thread).
+
+        A late publication is sent at once and the schedule kept (no input skipped).
+        """
+        period = round(1e9 / rate_hz)
+        deadline = time.monotonic_ns()
+        while not stop.is_set():
+            deadline += period
+            delay = deadline - time.monotonic_ns()
+            if delay > 0:
+                time.sleep(delay * 1e-9)
+            self.publish()
+
+    def stream(self, rate_hz, warmup_s, seconds, pid):
+        """Publish at ``rate_hz``; return the figures of the counted window."""
+        self.reset()
+        stop = threading.Event()
+        publisher = threading.Thread(target=self.publish_loop, args=(rate_hz, stop))
+        publisher.start()
+        try:
+            self.spin_for(warmup_s)
+            cpu0, wall0, self_cpu0 = cpu_seconds(pid), time.monotonic(), time.process_time()
+            self.counting = True
+            self.spin_for(seconds)
+            self.counting = False
+            cpu1, wall1, self_cpu1 = cpu_seconds(pid), time.monotonic(), time.process_time()
+            rss, hwm = memory_mib(pid)
+        finally:
+            stop.set()
+            publisher.join()
+        self.spin_for(DRAIN_S)
+        wall = wall1 - wall0
+        mean, p50, p99, peak = stats(self.latency_us)
+        return dict(sent=self.n_sent, rate=self.n_sent / wall, lost=len(self.sent),
+                    p50=p50, p99=p99, max=peak, mean=mean,
+                    cpu=100.0 * (cpu1 - cpu0) / wall, rss=rss, hwm=hwm,
+                    driver_cpu=100.0 * (self_cpu1 - self_cpu0) / wall)
+
+    def close(self):
+        """Destroy the node and shut rclpy down."""
+        self.node.destroy_node()
+        self.rclpy.try_shutdown()
+
+
+def stop(proc, name):
+    """Stop ``proc`` with SIGINT; return how it ended (text)."""
+    proc.send_signal(signal.SIGINT)
+    try:
+        code = proc.wait(timeout=10.0)
+        return f'{name}: exited with status {code} after SIGINT'
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+        return f'{name}: DID NOT EXIT within 10 s of SIGINT (killed)'
+
+
+def measure(driver, name, argv, env, rate, args):
+    """Start one node, stream to it, stop it; return (figures, exit text)."""
+    proc = subprocess.Popen(argv, env=env, cwd=REPO, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        driver.wait_until(driver.matched, f'{name} to match the driver')
+        driver.spin_for(0.5)
+        figures = driver.stream(rate, args.warmup, args.seconds, proc.pid)
+    finally:
+        ended = stop(proc, name)
+        driver.wait_until(lambda: driver.pub.get_subscription_count() == 0,
+                          f'{name} to leave the graph')
+    errors = [line for line in proc.stderr.read().splitlines()
+              if 'error' in line.lower() or 'traceback' in line.lower()]
+    if errors:
+        ended += '; stderr: ' + ' | '.join(errors[:3])
+    return figures, ended
+
+
+COLUMNS = (('sent', 'inputs', '{:d}'), ('rate', 'rate Hz', '{:.1f}'), ('lost', 'lost', '{:d}'),
+           ('p50', 'p50 us', '{:.0f}'), ('p99', 'p99 us', '{:.0f}'), ('max', 'max us', '{:.0f}'),
+           ('cpu', 'CPU %', '{:.1f}'), ('rss', 'RSS MiB', '{:.1f}'),
+           ('driver_cpu', 'drv CPU %', '{:.1f}'))
+SUMMED = ('sent', 'lost')
+
+
+def combine(rounds):
+    """Return one figure set from the rounds: counts summed, the rest the median."""
+    out = {}
+    for key, _, _ in COLUMNS:
+        values = sorted(r[key] for r in rounds)
+        out[key] = sum(values) if key in SUMMED else values[len(values) // 2]
+    return out
+
+
+def table(results, rates):
+    """Print the figures of both nodes and the ratio (b)/(a) for each rate."""
+    head = f'  {"rate":>6}  {"node":<16}' + ''.join(f' {c[1]:>9}' for c in COLUMNS)
+    print(head)
+    for rate in rates:
+        a, b = combine(results[(rate, 'echo')]), combine(results[(rate, 'inflation_node')])
+        for name, fig in (('(a) echo', a), ('(b) inflation', b)):
+            print(f'  {rate:>6g}  {name:<16}'
+                  + ''.join(' ' + f'{c[2].format(fig[c[0]]):>9}' for c in COLUMNS))
+        ratio = ''.join(f' {ratio_text(a[c[0]], b[c[0]]):>9}' for c in COLUMNS)
+        print(f'  {rate:>6g}  {"ratio (b)/(a)":<16}{ratio}')
+    print()
+    for rate in rates:
+        for name in ('echo', 'inflation_node'):
+            rounds = results[(rate, name)]
+            print(f'  {rate:>6g} Hz {name:<15} p99 by round [us]: '
+                  + ', '.join(f'{r["p99"]:.0f}' for r in rounds)
+                  + '; lost by round: ' + ', '.join(str(r['lost']) for r in rounds))
+    print()
+    for rate in rates:
+        a, b = combine(results[(rate, 'echo')]), combine(results[(rate, 'inflation_node')])
+        ok = b['lost'] == 0 and b['p99'] <= 1.25 * a['p99']
+        print(f'  target at {rate:g} Hz (no loss, p99 within 1.25x of echo): '
+              f'{"met" if ok else "MISSED"} (lost {b["lost"]}, p99 ratio '
+              f'{b["p99"] / a["p99"]:.2f})')
+
+
+def ratio_text(a, b):
+    """Return b / a as text, or '-' where a is zero."""
+    return f'{b / a:.2f}' if a else ('-' if not b else 'inf')
+
+
+def main(argv=None):
+    """Run both nodes at every rate in one run and print the table."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--rates', type=float, nargs='+', default=[100.0, 1000.0])
+    ap.add_argument('--seconds', type=float, default=5.0, help='counted seconds per stream')
+    ap.add_argument('--warmup', type=float, default=0.5, help='uncounted seconds first')
+    ap.add_argument('--rounds', type=int, default=3, help='streams per node and rate')
+    ap.add_argument('--domain', type=int, default=random.randint(150, 230))
+    ap.add_argument('--python', default=sys.executable, help='python of the nodes')
+    ap.add_argument('--profile', metavar='DIR',
+                    help='run the nodes under cProfile, the last stream of each written to '
+                    'DIR/<node>.prof (the figures are then those of profiled nodes)')
+    args = ap.parse_args(argv)
+    os.environ['ROS_DOMAIN_ID'] = str(args.domain)
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    env = dict(os.environ)
+    env['PYTHONPATH'] = os.pathsep.join(p for p in (REPO, env.get('PYTHONPATH')) if p)
+    print_machine()
+    commands = node_commands(args.python, args.profile)
+    print(f'ROS_DOMAIN_ID={args.domain} ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST; input '
+          f'TwistStamped (0, 0, -50) m/s in frame world; per stream {args.warmup:g} s '
+          f'warm-up, then {args.seconds:g} s counted; {args.rounds} rounds per node and rate, '
+          'the nodes alternating')
+    for name, cmd in commands.items():
+        print(f'  {name}: {" ".join(cmd)}')
+    print()
+    driver = Driver()
+    results, exits = {}, []
+    try:
+        for rate in args.rates:
+            for k in range(args.rounds):
+                order = list(commands) if k % 2 == 0 else list(commands)[::-1]
+                for name in order:
+                    figures, ended = measure(driver, name, commands[name], env, rate, args)
+                    results.setdefault((rate, name), []).append(figures)
+                    exits.append(f'  {rate:g} Hz round {k + 1}, {ended}')
+    finally:
+        driver.close()
+    print('latency: input publish to forebody/riser_force received, matched by stamp; CPU '
+          'in % of one core; drv = the driver process; inputs and lost summed over the '
+          'rounds, the other figures the median of the rounds')
+    table(results, args.rates)
+    print()
+    print('\n'.join(exits))
+
+
+if __name__ == '__main__':
+    main()
