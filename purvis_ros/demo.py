@@ -229,13 +229,14 @@ def columns_of(record, dt_ns, start_ns=START_NS):
 
 def run_closed_loop(config, duration_s, rate_hz, hold='linear', log_dir='out',
                     progress=None, progress_every_s=0.1, wall_timeout_s=300.0,
-                    commands=None):
+                    commands=None, env=None):
     """Run both nodes on ``config`` until forebody_sim is done; return (columns, info).
 
     The DDS environment must already be set (:func:`demo_environment`); the nodes inherit
-    it. ``progress(t, radius, tension)`` is called about every ``progress_every_s``
-    simulated. ``commands`` may map a node name to its command (default: the console
-    script). Both nodes are stopped with SIGINT; a non-zero exit status is an error.
+    it, or ``env`` if given. ``progress(t, radius, tension)`` is called about every
+    ``progress_every_s`` simulated. ``commands`` may map a node name to its command
+    (default: the console script). Both nodes are stopped with SIGINT; a non-zero exit
+    status is an error.
     """
     import rclpy
     from rclpy.context import Context
@@ -252,13 +253,13 @@ def run_closed_loop(config, duration_s, rate_hz, hold='linear', log_dir='out',
     info = {'wall_s': None}
     try:
         procs['inflation_node'] = start('inflation_node', config, {'use_sim_time': 'true'},
-                                        log_dir, command=commands.get('inflation_node'))
+                                        log_dir, env=env, command=commands.get('inflation_node'))
         _spin_until(executor, lambda: outputs_matched(recorder), 30.0, procs,
                     'inflation_node outputs to appear')
         sim_params = {'rate': float(rate_hz), 'duration': float(duration_s),
                       'force_hold': hold, 'publish_clock': 'true', 'min_subscribers': 2}
         t0 = time.monotonic()
-        procs['forebody_sim'] = start('forebody_sim', config, sim_params, log_dir,
+        procs['forebody_sim'] = start('forebody_sim', config, sim_params, log_dir, env=env,
                                       command=commands.get('forebody_sim'))
         rec = recorder.record
         shown = [-1]
