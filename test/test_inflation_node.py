@@ -442,3 +442,20 @@ def test_use_sim_time_drives_the_diagnostics_clock_and_stamps_come_from_messages
     assert spin_until(rig.ex, tick, timeout=5.0, step=0.02)
     assert 100 * 10 ** 9 < rig.diag_stamps[0] < 200 * 10 ** 9      # sim time, not wall time
     assert 100 * 10 ** 9 < rig.node.get_clock().now().nanoseconds < 200 * 10 ** 9
+
+
+def test_params_file_with_inf_gives_a_double_parameter():
+    """The params-file parser of rcl reads `mass: .inf` (wind tunnel config) as a double."""
+    from rclpy.context import Context
+    context = Context()
+    rclpy.init(context=context, args=[
+        'inflation_node', '--ros-args', '--params-file',
+        str(REPO / 'config' / 'wind_tunnel_solid.yaml')])
+    try:
+        node = InflationNode(context=context)
+        assert node.get_parameter('forebody.mass').value == math.inf
+        assert node.get_parameter('canopy.radial_length').value == 0.3
+        assert node.params is not None and node.params.forebody_mass == math.inf
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=context)
