@@ -68,7 +68,7 @@ def emulate(params, duration_s, rate_hz, hold='linear'):
         else:
             est = stepper.advance(dt, forebody_speed=speed, gravity_angle=phi)
         force = [-est.riser_force_N * u for u in unit]
-        rows.append((k * dt, est.canopy_radius_m, est.line_tension_N, est.drag_N,
+        rows.append(((k * dt_ns) * 1e-9, est.canopy_radius_m, est.line_tension_N, est.drag_N,
                      est.riser_force_N, speed))
         if k < last_k:
             body.step(dt, force)
