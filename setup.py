@@ -27,6 +27,7 @@ setup(
             'purvis-simulate = purvis_ros.cli:main',
             'inflation_node = purvis_ros.inflation_node:main',
             'forebody_sim = purvis_ros.forebody_sim:main',
+            'purvis-demo = purvis_ros.demo:main',
         ],
     },
 )
