@@ -1,6 +1,6 @@
 # Developer and CI entry points. Needs only python3 (with venv) and make.
 #   make test   lint and run the tests (installs .venv first if needed)
-#   make demo   run the simulator on the full-scale solid-canopy case
+#   make demo   closed-loop HIL demo: inflation_node and forebody_sim over DDS, full scale
 
 PYTHON ?= python3
 VENV := .venv
@@ -29,9 +29,7 @@ test: venv lint
 	$(BIN)/python -m pytest -q
 
 demo: venv
-	mkdir -p out
-	$(BIN)/purvis-simulate config/full_scale_solid.yaml \
-		--plot out/full_scale_solid.png --csv out/full_scale_solid.csv
+	$(BIN)/purvis-demo config/full_scale_solid.yaml --out out
 
 clean:
 	rm -rf $(VENV) build install log out .pytest_cache .ruff_cache
