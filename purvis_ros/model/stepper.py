@@ -13,7 +13,6 @@ Integration is classical fourth-order Runge-Kutta on plain floats with a fixed s
 longer than ``max_step_tau`` and a fifth of the period of the line-spring mode.
 """
 
-import functools
 import math
 from typing import NamedTuple
 
@@ -21,10 +20,6 @@ from . import porous, solid
 from .dynamics import canopy_acceleration, forebody_acceleration, radial_acceleration
 from .lines import line_geometry, line_tension
 from .parameters import Parameters, Scales, groups
-
-
-#: Axial velocity profile of the captured air in the porous model (docs/model.md, C8).
-PROFILE = 'bernoulli'
 
 
 class ModelDomainError(ArithmeticError):
@@ -83,17 +78,18 @@ def solid_rates(y, dt, g, G0, dG, dv_B):
     return [Rdot, Rddot, vdot_c, v_B - v_c, dv_B]
 
 
-def porous_rates(y, dt, g, G0, dG, dv_B, profile=PROFILE):
+def porous_rates(y, dt, g, G0, dG, dv_B):
     """Return dy/dtau of the porous-canopy system (Eqs. 10-15 with Eqs. 16-29, 34, 37-40).
 
     As :func:`solid_rates`, with the air momenta p_x, p_r as states 5 and 6 and the
-    loadings and momentum rates of :func:`purvis_ros.model.porous.porous_terms`.
+    loadings and momentum rates of :func:`purvis_ros.model.porous.porous_terms` (linear
+    axial profile and crown-pore closure, docs/model.md C8-C15).
     """
     R_c, Rdot, v_c, X, v_B, p_x, p_r = y
     G = G0 + dG * dt
     length, sin_psi, cos_psi = line_geometry(R_c, X)
     sigma = line_tension(length, g.L0, g.kappa)
-    air = porous.porous_terms(R_c, Rdot, v_c, p_x, p_r, g.lam, profile=profile)
+    air = porous.porous_terms(R_c, Rdot, v_c, p_x, p_r, g.lam)
     lam_bar = 1.0 - g.lam
     Rddot = radial_acceleration(R_c, Rdot, air.dQ_i, air.dQ_s, sigma, sin_psi, lam_bar,
                                 g.mu, g.eta_L)
@@ -107,7 +103,8 @@ def initial_state(g, speed_ratio):
     """Return the state at line stretch: lines just taut, canopy at rest radially.
 
     R_c = R0, R_c' = 0, v_c = speed_ratio (forebody speed is the reference, v_B = 1) and
-    X = sqrt(L0^2 - R0^2), so that S_LL = S_LL0 and sigma = 0.
+    X = sqrt(L0^2 - R0^2), so that S_LL = S_LL0 and sigma = 0. Porous canopy: the
+    captured air moves uniformly with the canopy (p_x = R_s R_c^2 v_c, p_r = 0).
     """
     X0 = math.sqrt(g.L0 * g.L0 - g.R0 * g.R0)
     y = [g.R0, 0.0, speed_ratio, X0, 1.0]
@@ -150,10 +147,10 @@ class Stepper:
         self.y = initial_state(self.g, params.initial_speed_ratio)
         self.G = self.g.G
         self.h_max = min(params.max_step_tau, line_mode_step(self.g, free_forebody))
-        self.profile = PROFILE
         self.rates = solid_rates
         if params.porosity > 0.0:
-            self.rates = functools.partial(porous_rates, profile=self.profile)
+            self.rates = porous_rates
+            self.h_max = min(self.h_max, porous.air_mode_step(self.g.R0, self.g.lam))
 
     @property
     def time_s(self):
@@ -220,8 +217,7 @@ class Stepper:
         sigma = line_tension(length, g.L0, g.kappa)
         v_R = 0.0
         if g.lam > 0.0:
-            air = porous.porous_terms(R_c, Rdot, v_c, self.y[5], self.y[6], g.lam,
-                                      profile=self.profile)
+            air = porous.porous_terms(R_c, Rdot, v_c, self.y[5], self.y[6], g.lam)
             dQ_c, v_R = air.dQ_c, air.v_R
         else:
             dQ_c = solid.loadings(R_c, Rdot, v_c)[2]
