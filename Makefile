@@ -1,13 +1,14 @@
 # Developer and CI entry points. Needs only python3 (with venv) and make.
 #   make test   lint and run the tests (installs .venv first if needed)
 #   make demo   closed-loop HIL demo: inflation_node and forebody_sim over DDS, full scale
+#   make validation   regenerate docs/validation.md, its figures and numbers from config/
 
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: venv lint test demo clean
+.PHONY: venv lint test demo validation clean
 
 venv: $(STAMP)
 
@@ -30,6 +31,10 @@ test: venv lint
 
 demo: venv
 	$(BIN)/purvis-demo config/full_scale_solid.yaml --out out
+
+# Rewrites docs/validation.md, docs/validation/*.png and docs/validation/numbers.json.
+validation: venv
+	$(BIN)/python docs/validation.py
 
 clean:
 	rm -rf $(VENV) build install log out .pytest_cache .ruff_cache
