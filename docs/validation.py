@@ -708,10 +708,14 @@ def conclusion_rows(nb):
 
 
 def largest_disagreements(rows, count=3):
-    """Return the ``count`` worst rows, one per quantity group, by |log(ratio)|."""
+    """Return the ``count`` worst rows, one per quantity group, by |log(ratio)|.
+
+    Rows against a reference marked unchecked (the ribbon's C_x) are not ranked.
+    """
     worst = {}
     for row in rows:
-        if row['ratio'] is None or not row['verdict'].startswith('disagrees'):
+        if row['ratio'] is None or not row['verdict'].startswith('disagrees') \
+                or 'unchecked' in row['reference']:
             continue
         score = abs(math.log(row['ratio']))
         if row['group'] not in worst or score > worst[row['group']][0]:
@@ -805,7 +809,8 @@ def render(nb):
     """Return the text of docs/validation.md from the numbers ``nb``."""
     m, sh = nb['wind_tunnel_solid'], nb.get('fig5_shape', {})
     fs, ff = nb['full_scale_solid_infinite_mass'], nb['full_scale_solid_free']
-    worst = largest_disagreements(nb['conclusion'])
+    ranked = largest_disagreements(nb['conclusion'], count=4)
+    worst, fourth = ranked[:3], ranked[3:]
     prov = nb['provenance']
     changed = ', '.join(f'`{f}`' for f in prov['uncommitted'])
     parts = [HEADER + f"\nModel and configs as of commit `{prov['commit']}`"
@@ -842,11 +847,20 @@ def render(nb):
                     fmt(r['ratio'], '.2f'), r['verdict']] for r in nb['conclusion']])
     worst_text = '\n'.join(
         f"{k + 1}. **{r['quantity']}** ({r['case']}): model {fmt(r['model'], '.3g')} against "
-        f"{r['reference']}, ratio {fmt(r['ratio'], '.2f')}. {WHY.get(r['group'], '')}"
+        f"{r['reference']}, ratio {fmt(r['ratio'], '.2f')} (all rows of this quantity: "
+        + '; '.join(f"{o['case']} {fmt(o['model'], '.3g')}"
+                    + (f" ({o['quantity']})" if o['quantity'] != r['quantity'] else '')
+                    for o in nb['conclusion'] if o['group'] == r['group'])
+        + f"). {WHY.get(r['group'], '')}"
         for k, r in enumerate(worst))
     parts.append(render_errors(nb))
+    if fourth:
+        r = fourth[0]
+        worst_text += (f"\n\nNext in size: **{r['quantity']}** ({r['case']}), model "
+                       f"{fmt(r['model'], '.3g')} against {r['reference']}, ratio "
+                       f"{fmt(r['ratio'], '.2f')}. {WHY.get(r['group'], '')}")
     others = sorted({r['quantity'] + f" ({r['case']})" for r in nb['conclusion']
-                     if r['verdict'].startswith('disagrees') and r not in worst})
+                     if r['verdict'].startswith('disagrees') and r not in ranked})
     parts.append(SECTION_CONCLUSION.format(table=concl, worst=worst_text,
                                            others='; '.join(others) or 'none',
                                            agrees='; '.join(
@@ -943,9 +957,12 @@ def render_ribbon(nb):
     rf, ri = nb['ribbon_free'], nb['ribbon_infinite_mass']
     if 'error' in rf:
         return SECTION_RIBBON_FAILED.format(free=rf['error'], inf=ri.get('error', 'ran'))
-    rows = [[k, fmt(rf.get(k), '.4g'), fmt(ri.get(k), '.4g')] for k in (
-        'steady_R', 'Dp_D0', 'CD0', 'Cx', 'fill_tau', 't95_tau', 'settle_tau', 'n_95',
-        'peak_tension_N', 'steady_tension_N')]
+    names = (('steady_R', 'steady R = D_p / D0'), ('CD0', 'C_D0 (q at the final speed)'),
+             ('Cx', 'C_x'), ('fill_s', 'fill time (summary definition) [s]'),
+             ('fill_tau', 'fill time tau'), ('t95_s', 'time to 95 % of steady radius [s]'),
+             ('t95_tau', 'tau 95 %'), ('settle_tau', 'settling tau (2 %)'), ('n_95', 'n (95 %)'),
+             ('peak_tension_N', 'peak tension [N]'), ('steady_tension_N', 'steady tension [N]'))
+    rows = [[text, fmt(rf.get(k), '.4g'), fmt(ri.get(k), '.4g')] for k, text in names]
     inf_text = ri['error'] if 'error' in ri else 'ran'
     return SECTION_RIBBON.format(table=table(['quantity', 'free forebody', 'infinite mass'],
                                              rows),
@@ -973,13 +990,15 @@ WHY = {
          'while the manual\'s n = 8 for flat circular canopies comes from full-scale drops '
          'that include the mouth opening from closed: the model starts from an open mouth '
          'and has no cloth or air-permeability delay.',
-    'C_x': 'The model\'s opening load depends mostly on line stiffness: the stiff model lines '
-           'of the wind tunnel (kappa ~ 460) ring with the overshoot of the canopy, while the '
-           'compliant full-scale lines (kappa ~ 1.7) absorb it; neither matches the manual\'s '
-           'single 1.7.',
+    'C_x': 'The model\'s opening load follows the line stiffness more than the canopy: the '
+           'stiff lines of the wind-tunnel model (kappa ~ 460) and of the Kevlar ribbon '
+           'carry the canopy\'s overshoot into the lines, while the compliant full-scale '
+           'nylon lines (kappa ~ 1.7) absorb it; no case matches its manual value (the '
+           'ribbon\'s 1.05 is itself unchecked).',
     'C_D0': 'The steady drag is the stagnation pressure on the mouth area (C_D = 1 on the '
             'inflated area, so C_D0 = R^2): the model takes the wake at freestream static '
-            'pressure, while a real canopy\'s base suction roughly doubles its drag.',
+            'pressure (Eq. 33), while the manual\'s flat circular canopy has about '
+            '0.78 / 0.67^2 = 1.7 on its projected area, the base suction of its wake.',
     'fill tau vs paper': "The model's radius rises earlier than the paper's curve and "
                          'overshoots more, so it reaches steady sooner and settles later '
                          'than tau 3.5-4.0; with no printed model dimensions for Fig. 5 the '
@@ -1076,7 +1095,10 @@ following maximum inflation as part of the accelerating air mass is expelled."
 
 The drop after the maximum (maximum minus the lowest radius after it, over the steady
 radius) measures the post-maximum instability against the same figure for the canopy
-starting at forebody speed.
+starting at forebody speed. The wind-tunnel canopy shows the effects the paper describes
+for Fig. 7 (see the conclusion's Fig. 7 rows); the full-scale canopy with a free forebody
+barely responds to its initial speed, probably because its compliant nylon lines
+(kappa ~ 1.7 against ~ 460) soften the snatch of canopy and air up to speed.
 """
 
 SECTION_RIBBON = """\
@@ -1122,7 +1144,9 @@ SECTION_MANUAL = """\
 
 {table}
 
-The design manual's C_x is defined at infinite mass, so the free-forebody column has none;
+The manual column is for flat circular canopies; the ribbon's only reference is a C_x near
+1.05 (unchecked). The design manual's C_x is defined at infinite mass, so the free-forebody
+column has none;
 its force-reduction factor X_1 (peak over the infinite-mass steady tension at V) is {X1}.
 Its steady values are those of terminal descent (at {vt:.1f} m/s).
 """
@@ -1164,7 +1188,8 @@ Ratio: model over the nearest bound of the reference range (mid-range when insid
 
 {table}
 
-**The three largest disagreements** (one per quantity, by |log ratio|):
+**The three largest disagreements** (one per quantity, by |log ratio|, among checked
+references; the ribbon's C_x is compared with an unchecked 1.05 and is not ranked):
 
 {worst}
 

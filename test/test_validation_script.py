@@ -68,12 +68,14 @@ def test_ribbon_failure_is_written_into_the_report(val):
 
 
 def test_largest_disagreements_one_per_quantity(val):
-    rows = [{'quantity': q, 'case': c, 'ratio': k, 'verdict': v, 'group': g}
+    rows = [{'quantity': q, 'case': c, 'ratio': k, 'verdict': v, 'group': g, 'reference': ''}
             for q, c, k, v, g in (('n', 'a', 0.1, 'disagrees', 'n'),
                                   ('n', 'b', 0.2, 'disagrees', 'n'),
                                   ('C_x', 'a', 1.7, 'disagrees', 'C_x'),
                                   ('D', 'a', 1.02, 'close', 'D'),
                                   ('C_D0', 'a', 0.7, 'disagrees', 'C_D0'))]
+    rows.append({'quantity': 'C_x', 'case': 'ribbon', 'ratio': 1.9, 'verdict': 'disagrees',
+                 'group': 'C_x', 'reference': '~1.05 (unchecked)'})
     worst = val.largest_disagreements(rows)
     assert [(r['quantity'], r['case']) for r in worst] == [('n', 'a'), ('C_x', 'a'),
                                                            ('C_D0', 'a')]
