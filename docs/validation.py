@@ -790,7 +790,7 @@ def yes(flag):
 
 
 def provenance():
-    """Return the commit of the tree and the model files changed in the working tree."""
+    """Return the last commit of the model and configs, and their uncommitted files."""
     import subprocess
 
     def git(*args):
@@ -801,7 +801,7 @@ def provenance():
             return ''
     files = ('purvis_ros/model', 'config')
     dirty = git('status', '--porcelain', '--', *files).splitlines()
-    return {'commit': git('rev-parse', '--short', 'HEAD') or 'unknown',
+    return {'commit': git('log', '-1', '--format=%h', '--', *files) or 'unknown',
             'uncommitted': [line[3:] for line in dirty]}
 
 
