@@ -123,9 +123,11 @@ def demo_environment(domain_id=None):
     return domain_id
 
 
-def start(name, config, params, log_dir, env=None, command=None):
-    """Start the console script ``name`` with the params file and ``-p`` ``params``."""
+def start(name, config, params, log_dir, env=None, command=None, namespace=None):
+    """Start the console script ``name`` with the params file, ``-p`` ``params``, namespace."""
     cmd = list(command or executable(name)) + ['--ros-args', '--params-file', str(config)]
+    if namespace:
+        cmd += ['-r', f'__ns:={namespace}']
     for key, value in params.items():
         cmd += ['-p', f'{key}:={value}']
     log = open(Path(log_dir) / f'{name}.log', 'w', encoding='utf-8')
@@ -157,8 +159,8 @@ def log_tail(proc, lines=15):
 
 # -- recording -------------------------------------------------------------------------
 
-def make_recorder(context):
-    """Return a node recording the closed loop's topics (created in ``context``)."""
+def make_recorder(context, namespace):
+    """Return a node recording the closed loop's topics in ``namespace`` (``context``)."""
     from diagnostic_msgs.msg import DiagnosticArray
     from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
     from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -166,7 +168,9 @@ def make_recorder(context):
 
     import rclpy
 
-    node = rclpy.create_node('purvis_demo_recorder', context=context)
+    node = rclpy.create_node('purvis_demo_recorder', namespace=namespace or '/',
+                             context=context)
+    sim_name = (namespace or '').rstrip('/') + '/forebody_sim'
     qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
     node.record = {'radius': [], 'tension': [], 'drag': [], 'riser': [], 'twist': {}}
     node.sim_done = None
@@ -188,7 +192,7 @@ def make_recorder(context):
 
     def on_diagnostics(msg):
         for status in msg.status:
-            if status.name.startswith('forebody_sim') and status.message.startswith('done'):
+            if status.hardware_id == sim_name and status.message.startswith('done'):
                 values = {kv.key: kv.value for kv in status.values}
                 node.sim_done = (int(values['state']), status.message)
     node.create_subscription(DiagnosticArray, '/diagnostics', on_diagnostics, 10)
@@ -229,14 +233,16 @@ def columns_of(record, dt_ns, start_ns=START_NS):
 
 def run_closed_loop(config, duration_s, rate_hz, hold='linear', log_dir='out',
                     progress=None, progress_every_s=0.1, wall_timeout_s=300.0,
-                    commands=None, env=None):
+                    commands=None, env=None, namespace=None):
     """Run both nodes on ``config`` until forebody_sim is done; return (columns, info).
 
     The DDS environment must already be set (:func:`demo_environment`); the nodes inherit
     it, or ``env`` if given. ``progress(t, radius, tension)`` is called about every
     ``progress_every_s`` simulated. ``commands`` may map a node name to its command
-    (default: the console script). Both nodes are stopped with SIGINT; a non-zero exit
-    status is an error.
+    (default: the console script). ``namespace`` (default: none) pushes all three nodes
+    into a namespace; the shipped configs' ``inflation_node:`` section then no longer
+    applies to the node, so it suits only params files keyed ``/**`` or ``/ns/...``.
+    Both nodes are stopped with SIGINT; a non-zero exit status is an error.
     """
     import rclpy
     from rclpy.context import Context
@@ -247,20 +253,22 @@ def run_closed_loop(config, duration_s, rate_hz, hold='linear', log_dir='out',
     context = Context()
     rclpy.init(context=context)
     executor = SingleThreadedExecutor(context=context)
-    recorder = make_recorder(context)
+    recorder = make_recorder(context, namespace)
     executor.add_node(recorder)
     procs = {}
-    info = {'wall_s': None}
+    info = {'wall_s': None, 'namespace': namespace}
     try:
         procs['inflation_node'] = start('inflation_node', config, {'use_sim_time': 'true'},
-                                        log_dir, env=env, command=commands.get('inflation_node'))
+                                        log_dir, env=env, command=commands.get('inflation_node'),
+                                        namespace=namespace)
         _spin_until(executor, lambda: outputs_matched(recorder), 30.0, procs,
                     'inflation_node outputs to appear')
         sim_params = {'rate': float(rate_hz), 'duration': float(duration_s),
                       'force_hold': hold, 'publish_clock': 'true', 'min_subscribers': 2}
         t0 = time.monotonic()
         procs['forebody_sim'] = start('forebody_sim', config, sim_params, log_dir, env=env,
-                                      command=commands.get('forebody_sim'))
+                                      command=commands.get('forebody_sim'),
+                                      namespace=namespace)
         rec = recorder.record
         shown = [-1]
 
@@ -409,6 +417,11 @@ def main(argv=None):
     for line in summary_lines(s_closed, s_offline, gap, info, args.rate, args.hold):
         print(line)
     print(f'wrote {csv_path} and {png_path}; node logs in {args.out}/')
+    if gap != 0.0:
+        print('purvis-demo: error: the closed loop differs from the same loop without DDS: '
+              'a node did not run on the config as purvis_ros.config reads it, or the loop '
+              'was disturbed (another node in the domain?)', file=sys.stderr)
+        return 1
     return 0
 
 
