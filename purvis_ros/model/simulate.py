@@ -6,8 +6,8 @@ from typing import Optional
 
 import numpy as np
 
-from .parameters import Parameters, groups
-from .steady import steady_state, terminal_state
+from .parameters import Parameters, Scales, groups
+from .steady import porous_rest_point, steady_state, terminal_state
 from .stepper import Estimate, Stepper
 
 #: Default simulated time, in units of the reference time s / V.
@@ -20,7 +20,7 @@ class Summary:
 
     peak_tension_N: float
     peak_tension_time_s: float
-    steady_radius_m: float          # analytic steady state (docs/model.md, section 5)
+    steady_radius_m: float          # steady state (docs/model.md, section 6)
     steady_tension_N: float
     final_radius_m: float           # simulated radius at the end of the run
     fill_time_s: Optional[float]    # first time the radius reaches the steady radius
@@ -51,6 +51,7 @@ class SimulationResult:
     params: Parameters
     free_forebody: bool
     columns: dict = field(default_factory=dict)
+    final_state: list = field(default_factory=list)   # nondimensional y at the end
 
     def __getitem__(self, name):
         """Return the column ``name`` (an :class:`Estimate` field) as an array."""
@@ -61,7 +62,7 @@ class SimulationResult:
         t = self['time_s']
         r = self['canopy_radius_m']
         T = self['line_tension_N']
-        r_ss, T_ss = steady_values(self.params, self.free_forebody, self['forebody_speed_mps'])
+        r_ss, T_ss = steady_values(self.params, self.free_forebody, self.final_state)
         k = int(np.argmax(T))
         reached = np.nonzero(r >= r_ss)[0]
         fill = float(t[reached[0]]) if reached.size else None
@@ -78,20 +79,23 @@ class SimulationResult:
             opening_force_ratio=float(T[k]) / T_ss)
 
 
-def steady_values(params, free_forebody, forebody_speed):
-    """Return the analytic steady (radius [m], tension [N]) the run approaches.
+def steady_values(params, free_forebody, final_state):
+    """Return the steady (radius [m], tension [N]) the run approaches.
 
-    Infinite mass: the steady state at the final forebody speed. Free forebody: the terminal
-    descent when there is gravity along the path, else the steady state at the final speed.
+    Solid canopy, analytic (:mod:`.steady`): infinite mass, the steady state at the final
+    forebody speed; free forebody, the terminal descent when there is gravity along the
+    path, else the steady state at the final speed. Porous canopy: the rest point of the
+    equations nearest the final state (prescribed speed, or terminal descent if free).
     """
     g = groups(params)
-    if free_forebody and g.G > 0.0:
+    free = free_forebody and g.G > 0.0
+    if g.lam > 0.0:
+        st = porous_rest_point(g, final_state, free)
+    elif free:
         st = terminal_state(g)
     else:
-        st = steady_state(g, float(forebody_speed[-1]) / params.forebody_speed)
-    force = 0.5 * params.air_density * params.forebody_speed ** 2 * math.pi \
-        * params.radial_length ** 2
-    return st.R_c * params.radial_length, st.sigma * force
+        st = steady_state(g, final_state[4])
+    return st.R_c * params.radial_length, st.sigma * Scales.of(params).force
 
 
 def simulate(params: Parameters, duration_s=None, infinite_mass=False) -> SimulationResult:
@@ -111,4 +115,4 @@ def simulate(params: Parameters, duration_s=None, infinite_mass=False) -> Simula
     for _ in range(n):
         rows.append(stepper.advance(dt))
     columns = {name: np.array(col) for name, col in zip(Estimate._fields, zip(*rows))}
-    return SimulationResult(params, free, columns)
+    return SimulationResult(params, free, columns, list(stepper.y))

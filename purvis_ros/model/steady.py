@@ -1,4 +1,4 @@
-"""Analytic steady states of the solid-canopy model (derived in docs/model.md, section 5).
+"""Steady states: analytic for the solid canopy (docs/model.md, section 6), numeric if porous.
 
 With R_c' = R_c'' = 0 and v_c = v_B = v, Eq. 20 gives v_i = v_c, so Eqs. 30-36 give
 dQ_i = dQ_s = dQ_c = v^2. Eq. 10 then reads sigma sin Psi = R_c (1 - R_c) v^2 and Eq. 14
@@ -8,7 +8,9 @@ reads mu sigma cos Psi = mu R_c^2 v^2 - G. With Eqs. 11-13 this leaves one equat
 import math
 from typing import NamedTuple
 
-from scipy.optimize import brentq
+from scipy.optimize import brentq, fsolve
+
+from .lines import line_geometry, line_tension
 
 
 class Steady(NamedTuple):
@@ -62,3 +64,33 @@ def terminal_state(g):
             break
         v = v_new
     return steady_state(g, v_new)
+
+
+def porous_rest_point(g, y_guess, free):
+    """Return the steady state of the porous system near the state ``y_guess``.
+
+    The porous relations (Eqs. 16-29 as corrected) have no closed-form steady state, so the
+    rest point of the right-hand side is found by Newton iteration (MINPACK ``hybrd``)
+    from ``y_guess`` (e.g. the end of a run). Prescribed forebody: ``v_c = v_B`` is held at
+    ``y_guess[4]``; free: the descent speed is an unknown too (terminal state).
+    Raises ValueError if the iteration does not converge.
+    """
+    from .stepper import porous_rates
+
+    R, X, v, p_x, p_r = y_guess[0], y_guess[3], y_guess[4], y_guess[5], y_guess[6]
+
+    def state(z):
+        speed = z[4] if free else v
+        return [z[0], 0.0, speed, z[1], speed, z[2], z[3]]
+
+    def residual(z):
+        d = porous_rates(state(z), 0.0, g, g.G, 0.0, None if free else 0.0)
+        return [d[1], d[2], d[5], d[6]] + ([d[4]] if free else [])
+
+    z0 = [R, X, p_x, p_r] + ([v] if free else [])
+    z, _, ok, msg = fsolve(residual, z0, full_output=True, xtol=1e-12)
+    if ok != 1 or max(abs(r) for r in residual(z)) > 1e-8:
+        raise ValueError(f'no porous steady state found near the final state: {msg}')
+    y = state(z)
+    length = line_geometry(y[0], y[3])[0]
+    return Steady(y[0], y[3], length, line_tension(length, g.L0, g.kappa), y[2])

@@ -1,0 +1,42 @@
+"""The run summary: steady values for solid and porous canopies, fill and peak figures."""
+
+import numpy as np
+import pytest
+
+from model_cases import shipped
+from purvis_ros.model.parameters import groups
+from purvis_ros.model.simulate import simulate
+from purvis_ros.model.steady import porous_rest_point
+
+
+def test_porous_summary_uses_the_porous_rest_point_not_the_solid_one():
+    p = shipped('ribbon_46ft')
+    res = simulate(p, infinite_mass=True)
+    s = res.summary()
+    assert s.steady_radius_m == pytest.approx(res['canopy_radius_m'][-1], rel=1e-4)
+    assert s.steady_tension_N == pytest.approx(res['line_tension_N'][-1], rel=1e-3)
+    solid = simulate(shipped('ribbon_46ft', porosity=0.0), infinite_mass=True).summary()
+    assert abs(s.steady_radius_m / solid.steady_radius_m - 1.0) > 0.03
+
+
+def test_porous_terminal_descent_carries_the_weight():
+    p = shipped('ribbon_46ft')
+    res = simulate(p, 6.0)
+    g = groups(p)
+    st = porous_rest_point(g, res.final_state, free=True)
+    weight = (p.forebody_mass + p.line_mass + p.canopy_mass) * p.gravity * np.cos(
+        p.gravity_angle)
+    drag = res['drag_N'][-1] * (st.v / res.final_state[4]) ** 2
+    assert drag == pytest.approx(weight, rel=2e-2)
+    assert res.summary().steady_radius_m == pytest.approx(st.R_c * p.radial_length)
+
+
+def test_summary_fill_and_peak_are_read_off_the_history():
+    p = shipped('wind_tunnel_solid')
+    res = simulate(p)
+    s = res.summary()
+    t, r, T = res['time_s'], res['canopy_radius_m'], res['line_tension_N']
+    k = int(np.argmax(r >= s.steady_radius_m))
+    assert s.fill_time_s == t[k] and r[k - 1] < s.steady_radius_m <= r[k]
+    assert s.peak_tension_N == T.max() and s.peak_tension_time_s == t[np.argmax(T)]
+    assert s.opening_force_ratio == pytest.approx(T.max() / s.steady_tension_N)
