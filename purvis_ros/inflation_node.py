@@ -340,6 +340,8 @@ class InflationNode(Node):
         try:
             self.step(msg.header, v.x, v.y, v.z, t0)
         except Exception as exc:      # a bug must not take the node down: fault, say why
+            if not self.context.ok():
+                raise                 # shutting down (SIGINT/SIGTERM): let main end it
             self._fault(f'internal error: {exc!r}')
 
     def on_odometry(self, msg):
@@ -349,6 +351,8 @@ class InflationNode(Node):
         try:
             self._odometry(msg, t0)
         except Exception as exc:      # a bug must not take the node down: fault, say why
+            if not self.context.ok():
+                raise                 # shutting down (SIGINT/SIGTERM): let main end it
             self._fault(f'internal error: {exc!r}')
 
     def _odometry(self, msg, t0):
@@ -530,11 +534,19 @@ def _header(time_):
 
 
 def main(args=None):
-    """Run the node until SIGINT or SIGTERM; return the exit status (0; 2 on bad setup)."""
+    """Run the node until SIGINT or SIGTERM; return the exit status (0; 2 on bad setup).
+
+    rclpy's signal handlers shut the context down; spin then raises
+    ExternalShutdownException (SIGTERM) or KeyboardInterrupt (SIGINT), or a callback or the
+    wait set that was running meets the invalid context (RCLError): all three are a clean
+    exit once rclpy was initialised and is no longer ok.
+    """
     node = None
     status = 0
+    initialised = False
     try:
         rclpy.init(args=args)
+        initialised = True
         node = InflationNode()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
@@ -542,8 +554,9 @@ def main(args=None):
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except Exception as exc:   # e.g. an unreadable --params-file: say so, no traceback
-        print(f'{NODE_NAME}: error: {exc}', file=sys.stderr)
-        status = 2
+        if not (initialised and not rclpy.ok()):
+            print(f'{NODE_NAME}: error: {exc}', file=sys.stderr)
+            status = 2
     finally:
         try:
             if node is not None:

@@ -59,14 +59,14 @@ def prefix(installed_env):
 class NodeProcess:
     """The installed node in a subprocess, in a namespace of its own, and a driver node."""
 
-    def __init__(self, prefix, env, context, executor, config):
+    def __init__(self, prefix, env, context, executor, config, extra=()):
         # The root namespace, as `ros2 run` starts it: the shipped files' section
         # `inflation_node:` names /inflation_node only (under -r __ns:=/x it would not
         # apply). This run's DDS domain is its own, and the tests run one at a time.
         exe = prefix / 'lib' / 'purvis_ros' / 'inflation_node'
         self.config = prefix / 'share' / 'purvis_ros' / 'config' / config
         self.proc = subprocess.Popen(
-            [str(exe), '--ros-args', '--params-file', str(self.config)], env=env,
+            [str(exe), '--ros-args', '--params-file', str(self.config), *extra], env=env,
             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         self.ex = executor
         self.driver = rclpy.create_node('installed_driver', context=context)
@@ -132,8 +132,9 @@ def launch(prefix, installed_env, ros_context, ros_executor):
     """Return a factory of NodeProcess; every process is stopped afterwards."""
     procs = []
 
-    def start(config):
-        procs.append(NodeProcess(prefix, installed_env, ros_context, ros_executor, config))
+    def start(config, extra=()):
+        procs.append(NodeProcess(prefix, installed_env, ros_context, ros_executor, config,
+                                 extra))
         return procs[-1]
     yield start
     for p in procs:
@@ -196,7 +197,9 @@ def test_installed_node_agrees_with_the_model_and_purvis_simulate(launch, prefix
 
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
 def test_signal_ends_the_node_with_status_0_and_no_traceback(launch, sig):
-    node = launch('full_scale_solid.yaml')
+    # A 1 ms diagnostics timer keeps a callback running often when the signal lands: a
+    # publish on the context the signal handler just shut down must still end cleanly.
+    node = launch('full_scale_solid.yaml', ['-p', 'diagnostics_period:=0.001'])
     node.wait_ready()
     for k in range(5):
         node.send(T0 + k * 10_000_000, (0.0, 0.0, -50.0))
