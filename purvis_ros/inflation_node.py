@@ -550,7 +550,8 @@ def main(args=None):
         node = InflationNode()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        executor.spin()
+        while rclpy.ok():   # spin() can miss the shutdown wake-up on SIGTERM and hang
+            executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except Exception as exc:   # e.g. an unreadable --params-file: say so, no traceback
