@@ -2,7 +2,7 @@
 
 One file serves the simulator and the node. The file is a ROS parameter file::
 
-    inflation_node:            # or /inflation_node, or /** (any node)
+    inflation_node:            # or /ns/inflation_node, /**/inflation_node, /** (any node)
       ros__parameters:
         canopy:
           mass: 2.5            # nested form
@@ -20,7 +20,6 @@ import yaml
 from .model.parameters import SPEC_BY_KEY, Parameters
 
 NODE_NAME = 'inflation_node'
-NODE_SECTIONS = (NODE_NAME, '/' + NODE_NAME, '/**')
 
 #: Keys of the node that are not model parameters (ROS parameters of inflation_node).
 NODE_KEYS = frozenset({
@@ -45,16 +44,30 @@ def flatten(tree, prefix=''):
     return flat
 
 
+def node_sections(document):
+    """Return the section keys that apply to the inflation node, wildcard ones first.
+
+    ROS applies ``/**``, then ``/**/inflation_node``, then the node's own fully qualified
+    name (``inflation_node``, ``/inflation_node`` or ``/<namespace>/inflation_node``).
+    """
+    keys = [k for k in document if isinstance(k, str)]
+    own = [k for k in keys if k == NODE_NAME or (k.endswith('/' + NODE_NAME) and '**' not in k)]
+    return [k for k in ('/**', '/**/' + NODE_NAME) if k in document] + own
+
+
 def ros_parameters(document, source):
     """Return the flattened ``ros__parameters`` of the inflation node in a parsed file."""
     if not isinstance(document, dict):
         raise ConfigError(f'{source}: expected a ROS parameter file (a mapping), '
                           f'got {type(document).__name__}')
+    sections = node_sections(document)
+    named = {k.lstrip('/') for k in sections if '**' not in k}
+    if len(named) > 1:
+        raise ConfigError(f'{source}: sections for more than one inflation node '
+                          f'({", ".join(sorted(named))}): keep one per file')
     merged = {}
-    for section in NODE_SECTIONS[::-1]:   # wildcard first, the node's own section wins
-        node = document.get(section)
-        if node is None:
-            continue
+    for section in sections:   # wildcards first: the node's own section wins
+        node = document[section]
         if not isinstance(node, dict) or not isinstance(node.get('ros__parameters'), dict):
             raise ConfigError(f'{source}: section {section!r} has no ros__parameters mapping')
         merged.update(flatten(node['ros__parameters']))

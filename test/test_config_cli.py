@@ -133,3 +133,17 @@ def test_cli_module_runs_as_a_program_with_status_2_on_error(tmp_path):
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 2
     assert proc.stderr.strip().endswith('no such file') and 'Traceback' not in proc.stderr
+
+
+@pytest.mark.parametrize('section', ['/vehicle1/inflation_node', '/**/inflation_node',
+                                     '/inflation_node'])
+def test_namespaced_and_wildcard_node_sections_are_read(tmp_path, section):
+    text = NESTED.replace('inflation_node:', f'{section}:', 1)
+    p, _ = load(write(tmp_path, text))
+    assert p.canopy_mass == 0.015
+
+
+def test_two_different_inflation_nodes_in_one_file_are_refused(tmp_path):
+    text = NESTED + NESTED.replace('inflation_node:', '/other/inflation_node:', 1)
+    with pytest.raises(ConfigError, match='more than one inflation node'):
+        load(write(tmp_path, text))
