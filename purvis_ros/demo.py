@@ -280,10 +280,13 @@ def run_closed_loop(config, duration_s, rate_hz, hold='linear', log_dir='out',
                     shown[0] = k
                     progress((n - 1) * dt_ns_of(rate_hz) * 1e-9, rec['radius'][n - 1],
                              rec['tension'][n - 1])
-            return recorder.sim_done is not None and \
-                len(rec['riser']) >= recorder.sim_done[0] + 1 and \
-                min(len(rec['radius']), len(rec['tension']), len(rec['drag'])) >= \
-                recorder.sim_done[0] + 1
+            if recorder.sim_done is None:
+                return False
+            # each output arrives on its own DDS writer: the sim's last twist may come
+            # after the node's answer to it
+            states = recorder.sim_done[0] + 1
+            return min(len(rec['riser']), len(rec['radius']), len(rec['tension']),
+                       len(rec['drag']), len(rec['twist'])) >= states
         _spin_until(executor, done, wall_timeout_s, procs, 'forebody_sim to finish')
         info['wall_s'] = time.monotonic() - t0
         info['sim_done'] = recorder.sim_done[1]
