@@ -9,7 +9,8 @@ stamped ones carrying the input's header. There is no model: the radius and tens
 the drag and riser force are the input velocity. The four messages are allocated once and
 reused, as the inflation node does.
 
-Run: ``python bench/echo_node.py`` (ROS arguments accepted); stops on SIGINT or SIGTERM.
+Run: ``python bench/echo_node.py`` (ROS arguments accepted); stops on SIGINT or SIGTERM and
+then prints the number of inputs it received (the driver's count of inputs lost on the way in).
 """
 
 import sys
@@ -40,11 +41,13 @@ class EchoNode(Node):
         self._tension = Float64()
         self._drag = Vector3Stamped()
         self._riser = WrenchStamped()
+        self.received = 0
         self.create_subscription(TwistStamped, 'forebody/twist', self.on_twist,
                                  qos_profile_sensor_data)
 
     def on_twist(self, msg):
         """Publish radius, tension, drag and riser force (last) for one input."""
+        self.received += 1
         v = msg.twist.linear
         self._pub_radius.publish(self._radius)
         self._pub_tension.publish(self._tension)
@@ -72,6 +75,7 @@ def main(args=None):
         pass
     finally:
         if node is not None:
+            print(f'echo_node: received {node.received}', flush=True)
             node.destroy_node()
         rclpy.try_shutdown()
     return 0

@@ -13,12 +13,17 @@ own process, and for each:
   without an answer one second after the stream ends);
 * samples the node process's CPU share (utime + stime from /proc/<pid>/stat over the
   measured window, in % of one core) and resident memory (VmRSS and VmHWM from
-  /proc/<pid>/status, at the end of the window);
+  /proc/<pid>/status, at the end of the window), and the load of everything else;
 * stops the node with SIGINT and checks that it exits.
+
+Other work shares the machine's two cores: before each stream the driver waits (up to
+``--quiet-wait`` s) until the machine is nearly idle (``--quiet``), and it reports the CPU
+used by everything else during each stream next to the figures.
 
 The first ``--warmup`` seconds of each stream (the inflation node's line stretch and start of
 inflation included) are sent but not counted. The driver's subscriptions are raw (no
-deserialization) so that the driver itself stays cheap at 1 kHz. Every process runs with the
+deserialization) and are read by a lean loop on a wait set rather than an executor, so that
+the driver itself stays cheap at 1 kHz. Every process runs with the
 driver's own ``ROS_DOMAIN_ID`` (random in 150..230 unless given) and
 ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``. Executors are SingleThreadedExecutor.
 
@@ -26,8 +31,10 @@ Run: ``python bench/latency.py [--seconds 5] [--rounds 3] [--rates 100 1000]``.
 """
 
 import argparse
+import contextlib
 import os
 import random
+import shlex
 import signal
 import struct
 import subprocess
@@ -52,6 +59,29 @@ def cpu_seconds(pid):
     with open(f'/proc/{pid}/stat', encoding='ascii') as stream:
         fields = stream.read().rsplit(')', 1)[1].split()
     return (int(fields[11]) + int(fields[12])) / CLK_TCK
+
+
+def busy_seconds():
+    """Return the CPU seconds spent busy by the whole machine (/proc/stat, all cores)."""
+    with open('/proc/stat', encoding='ascii') as stream:
+        fields = [int(x) for x in stream.readline().split()[1:]]
+    idle = fields[3] + fields[4]            # idle + iowait
+    return (sum(fields[:8]) - idle) / CLK_TCK
+
+
+def wait_quiet(limit_pct, max_wait_s):
+    """Wait until the machine is busy less than ``limit_pct`` % of one core over 1 s.
+
+    Return the last measured busy share [%]. Other work shares these cores; the wait ends
+    after ``max_wait_s`` regardless (the share is reported with each stream).
+    """
+    end = time.monotonic() + max_wait_s
+    while True:
+        b0, t0 = busy_seconds(), time.monotonic()
+        time.sleep(1.0)
+        share = 100.0 * (busy_seconds() - b0) / (time.monotonic() - t0)
+        if share < limit_pct or time.monotonic() > end:
+            return share
 
 
 def memory_mib(pid):
@@ -85,18 +115,17 @@ class Driver:
     """The driver's rclpy node: the input publisher and the four output subscriptions."""
 
     def __init__(self):
-        """Create the node, its publisher and subscriptions, and an executor."""
+        """Create the node, its publisher and subscriptions, and the wait set."""
         import rclpy
+        from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
-        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.impl.implementation_singleton import rclpy_implementation
         from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
         from std_msgs.msg import Float64
 
         rclpy.init()
         self.rclpy = rclpy
         self.node = rclpy.create_node('latency_driver')
-        self.executor = SingleThreadedExecutor()
-        self.executor.add_node(self.node)
         self.msg = TwistStamped()
         self.msg.header.frame_id = 'world'
         self.msg.twist.linear.z = -50.0
@@ -104,10 +133,19 @@ class Driver:
                                               qos_profile_sensor_data)
         qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
         types = (Float64, Float64, Vector3Stamped, WrenchStamped)
-        self.subs = []
+        self.entries = []
         for topic, kind in zip(OUTPUTS, types):
             cb = self.on_riser if topic == OUTPUTS[-1] else self._counter(topic)
-            self.subs.append(self.node.create_subscription(kind, topic, cb, qos, raw=True))
+            self.entries.append((self.node.create_subscription(kind, topic, cb, qos, raw=True),
+                                 cb))
+        self.entries.append((self.node.create_subscription(
+            DiagnosticArray, '/diagnostics', self.on_diagnostics, 10), self.on_diagnostics))
+        self._handles = contextlib.ExitStack()
+        for sub, _ in self.entries:
+            self._handles.enter_context(sub.handle)
+        context = self.node.context.handle
+        self._handles.enter_context(context)
+        self.wait_set = rclpy_implementation.WaitSet(len(self.entries), 0, 0, 0, 0, 0, context)
         self.reset()
 
     def reset(self):
@@ -116,6 +154,8 @@ class Driver:
         self.latency_us = []
         self.counts = dict.fromkeys(OUTPUTS, 0)
         self.n_sent = 0
+        self.total_sent = 0
+        self.accepted = None
         self.counting = False
 
     def _counter(self, topic):
@@ -137,21 +177,48 @@ class Driver:
         if sent is not None:
             self.latency_us.append((now - sent) / 1e3)
 
+    def on_diagnostics(self, msg):
+        """Keep the inflation node's count of accepted inputs (its /diagnostics)."""
+        for status in msg.status:
+            for kv in status.values:
+                if kv.key == 'accepted':
+                    self.accepted = int(kv.value)
+
     def publish(self):
         """Publish one input stamped now (the publisher thread)."""
         ns = time.time_ns()
         stamp = self.msg.header.stamp
         stamp.sec, stamp.nanosec = divmod(ns, 1_000_000_000)
         self.pub.publish(self.msg)
+        self.total_sent += 1
         if self.counting:
             self.sent[ns] = time.perf_counter_ns()
             self.n_sent += 1
 
     def spin_for(self, seconds):
-        """Spin the executor for ``seconds``."""
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            self.executor.spin_once(timeout_sec=min(0.05, max(0.0, end - time.monotonic())))
+        """Receive for ``seconds``: wait on the subscriptions, then take all that is ready.
+
+        A lean loop on rclpy's wait set in place of an executor (which builds a wait set
+        for every message): the driver must cost less than the nodes it measures.
+        """
+        end = time.monotonic_ns() + int(seconds * 1e9)
+        ws = self.wait_set
+        while True:
+            left = end - time.monotonic_ns()
+            if left <= 0:
+                return
+            ws.clear_entities()
+            for sub, _ in self.entries:
+                ws.add_subscription(sub.handle)
+            ws.wait(min(left, 50_000_000))
+            ready = ws.get_ready_entities('subscription')
+            for sub, callback in self.entries:
+                if sub.handle.pointer in ready:
+                    take, kind, raw = sub.handle.take_message, sub.msg_type, sub.raw
+                    got = take(kind, raw)
+                    while got is not None:
+                        callback(got[0])
+                        got = take(kind, raw)
 
     def matched(self):
         """Return True when the node under test is matched on all five topics."""
@@ -189,10 +256,12 @@ class Driver:
         try:
             self.spin_for(warmup_s)
             cpu0, wall0, self_cpu0 = cpu_seconds(pid), time.monotonic(), time.process_time()
+            busy0 = busy_seconds()
             self.counting = True
             self.spin_for(seconds)
             self.counting = False
             cpu1, wall1, self_cpu1 = cpu_seconds(pid), time.monotonic(), time.process_time()
+            busy1 = busy_seconds()
             rss, hwm = memory_mib(pid)
         finally:
             stop.set()
@@ -201,12 +270,17 @@ class Driver:
         wall = wall1 - wall0
         mean, p50, p99, peak = stats(self.latency_us)
         return dict(sent=self.n_sent, rate=self.n_sent / wall, lost=len(self.sent),
+                    total_sent=self.total_sent, answered=self.counts[OUTPUTS[-1]],
+                    received=self.accepted,
                     p50=p50, p99=p99, max=peak, mean=mean,
                     cpu=100.0 * (cpu1 - cpu0) / wall, rss=rss, hwm=hwm,
-                    driver_cpu=100.0 * (self_cpu1 - self_cpu0) / wall)
+                    driver_cpu=100.0 * (self_cpu1 - self_cpu0) / wall,
+                    other_cpu=100.0 * ((busy1 - busy0) - (cpu1 - cpu0)
+                                       - (self_cpu1 - self_cpu0)) / wall)
 
     def close(self):
         """Destroy the node and shut rclpy down."""
+        self._handles.close()
         self.node.destroy_node()
         self.rclpy.try_shutdown()
 
@@ -225,16 +299,21 @@ def stop(proc, name):
 
 def measure(driver, name, argv, env, rate, args):
     """Start one node, stream to it, stop it; return (figures, exit text)."""
-    proc = subprocess.Popen(argv, env=env, cwd=REPO, stdout=subprocess.DEVNULL,
+    proc = subprocess.Popen(argv, env=env, cwd=REPO, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     try:
         driver.wait_until(driver.matched, f'{name} to match the driver')
+        if args.quiet is not None:
+            wait_quiet(args.quiet, args.quiet_wait)
         driver.spin_for(0.5)
         figures = driver.stream(rate, args.warmup, args.seconds, proc.pid)
     finally:
         ended = stop(proc, name)
         driver.wait_until(lambda: driver.pub.get_subscription_count() == 0,
                           f'{name} to leave the graph')
+    for line in proc.stdout.read().splitlines():
+        if line.startswith('echo_node: received '):
+            figures['received'] = int(line.split()[-1])
     errors = [line for line in proc.stderr.read().splitlines()
               if 'error' in line.lower() or 'traceback' in line.lower()]
     if errors:
@@ -245,7 +324,7 @@ def measure(driver, name, argv, env, rate, args):
 COLUMNS = (('sent', 'inputs', '{:d}'), ('rate', 'rate Hz', '{:.1f}'), ('lost', 'lost', '{:d}'),
            ('p50', 'p50 us', '{:.0f}'), ('p99', 'p99 us', '{:.0f}'), ('max', 'max us', '{:.0f}'),
            ('cpu', 'CPU %', '{:.1f}'), ('rss', 'RSS MiB', '{:.1f}'),
-           ('driver_cpu', 'drv CPU %', '{:.1f}'))
+           ('driver_cpu', 'drv CPU %', '{:.1f}'), ('other_cpu', 'other %', '{:.0f}'))
 SUMMED = ('sent', 'lost')
 
 
@@ -275,7 +354,22 @@ def table(results, rates):
             rounds = results[(rate, name)]
             print(f'  {rate:>6g} Hz {name:<15} p99 by round [us]: '
                   + ', '.join(f'{r["p99"]:.0f}' for r in rounds)
-                  + '; lost by round: ' + ', '.join(str(r['lost']) for r in rounds))
+                  + '; lost: ' + ', '.join(str(r['lost']) for r in rounds)
+                  + '; other load [% of a core]: '
+                  + ', '.join(f'{r["other_cpu"]:.0f}' for r in rounds))
+    print()
+    print('  where the inputs were lost (whole streams, warm-up included; received = the '
+          "node's own count: echo_node's at exit, inflation_node's 'accepted' on /diagnostics)")
+    for rate in rates:
+        for name in ('echo', 'inflation_node'):
+            for k, r in enumerate(results[(rate, name)]):
+                got = r.get('received')
+                split = 'node count unknown' if got is None else \
+                    (f'{r["total_sent"] - got} before the node (input queue), '
+                     f'{got - r["answered"]} after it (outputs)')
+                print(f'  {rate:>6g} Hz {name:<15} round {k + 1}: sent {r["total_sent"]}, '
+                      f'answered {r["answered"]}: lost {r["total_sent"] - r["answered"]}, '
+                      f'{split}')
     print()
     for rate in rates:
         a, b = combine(results[(rate, 'echo')]), combine(results[(rate, 'inflation_node')])
@@ -299,16 +393,31 @@ def main(argv=None):
     ap.add_argument('--rounds', type=int, default=3, help='streams per node and rate')
     ap.add_argument('--domain', type=int, default=random.randint(150, 230))
     ap.add_argument('--python', default=sys.executable, help='python of the nodes')
+    ap.add_argument('--quiet', type=float, default=30.0, metavar='PCT',
+                    help='before each stream wait until the machine is busy less than PCT %% '
+                    'of one core (other work shares the cores); a negative value: no wait')
+    ap.add_argument('--quiet-wait', type=float, default=30.0, metavar='S',
+                    help='longest such wait [s]')
+    ap.add_argument('--echo-cmd', help='command line of the echo node (default: '
+                    'bench/echo_node.py with --python)')
+    ap.add_argument('--node-cmd', help='command line of the node under test, without the '
+                    '--ros-args (default: inflation_node beside --python)')
     ap.add_argument('--profile', metavar='DIR',
                     help='run the nodes under cProfile, the last stream of each written to '
                     'DIR/<node>.prof (the figures are then those of profiled nodes)')
     args = ap.parse_args(argv)
+    if args.quiet < 0:
+        args.quiet = None
     os.environ['ROS_DOMAIN_ID'] = str(args.domain)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     env = dict(os.environ)
     env['PYTHONPATH'] = os.pathsep.join(p for p in (REPO, env.get('PYTHONPATH')) if p)
     print_machine()
     commands = node_commands(args.python, args.profile)
+    if args.echo_cmd:
+        commands['echo'] = shlex.split(args.echo_cmd)
+    if args.node_cmd:
+        commands['inflation_node'] = shlex.split(args.node_cmd) + commands['inflation_node'][-3:]
     print(f'ROS_DOMAIN_ID={args.domain} ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST; input '
           f'TwistStamped (0, 0, -50) m/s in frame world; per stream {args.warmup:g} s '
           f'warm-up, then {args.seconds:g} s counted; {args.rounds} rounds per node and rate, '
@@ -329,8 +438,9 @@ def main(argv=None):
     finally:
         driver.close()
     print('latency: input publish to forebody/riser_force received, matched by stamp; CPU '
-          'in % of one core; drv = the driver process; inputs and lost summed over the '
-          'rounds, the other figures the median of the rounds')
+          'in % of one core; drv = the driver process; other = the rest of the machine '
+          '(other work) during the stream; inputs and lost summed over the rounds, the '
+          'other figures the median of the rounds')
     table(results, args.rates)
     print()
     print('\n'.join(exits))

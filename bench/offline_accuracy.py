@@ -150,12 +150,11 @@ def case(name, params, infinite_mass):
     ref, nfev = integrate(params, free, REF)
     peak, t_peak = ref.peak()
     r_end = float(ref.radius(ref.end_s))
-    v_end = float(ref.states(ref.end_s)[4]) * ref.stepper.scales.speed
-    r_ss = steady_values(params, free, np.array([v_end]))[0]
+    r_ss = steady_values(params, free, [float(x) for x in ref.sol.y[:, -1]])[0]
     print(f'{name}, {mode}: run of {ref.end_s:.4f} s (40 s/V); reference DOP853 '
           f'rtol=1e-10 atol=1e-12, {nfev} evaluations')
     print(f'  reference: peak tension {peak:.3f} N at {t_peak:.6f} s; end radius '
-          f'{r_end:.6f} m (analytic steady {r_ss:.6f} m, {rel(r_end, r_ss):+.2e} %)')
+          f'{r_end:.6f} m (steady state {r_ss:.6f} m, {rel(r_end, r_ss):+.2e} %)')
     header()
     refs = (peak, t_peak, r_end)
     row('reference DOP853 1e-10/1e-12', peak, t_peak, r_end, nfev, ref.wall, refs)
@@ -165,7 +164,11 @@ def case(name, params, infinite_mass):
         s.peak_tension_time_s, float(res['canopy_radius_m'][-1]),
         4 * (len(res['time_s']) - 1), wall, refs)
     for label, options in PLAIN:
-        tr, nfev = integrate(params, free, options)
+        try:
+            tr, nfev = integrate(params, free, options)
+        except (ArithmeticError, ValueError, RuntimeError) as exc:
+            print(f'  {label:<34} FAILED: {type(exc).__name__}: {str(exc)[:90]}')
+            continue
         p, tp = tr.peak()
         row(label, p, tp, float(tr.radius(tr.end_s)), nfev, tr.wall, refs)
     if not free:
@@ -176,7 +179,11 @@ def case(name, params, infinite_mass):
 def node_rows(params, ref, refs):
     """Print the node's stepper rows (sampled peak against the true peak)."""
     for rate in NODE_RATES_HZ:
-        t, T, r, evals, wall = node_run(params, rate, ref.end_s)
+        try:
+            t, T, r, evals, wall = node_run(params, rate, ref.end_s)
+        except (ArithmeticError, ValueError) as exc:
+            print(f'  node stepper {rate:g} Hz FAILED: {type(exc).__name__}: {str(exc)[:90]}')
+            continue
         k = int(np.argmax(T))
         row(f'node stepper {rate:g} Hz, sampled', T[k], t[k], r[-1], evals, wall, refs)
         at_samples = np.max(np.abs(T - ref.tension(t))) / refs[0]
