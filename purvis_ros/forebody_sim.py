@@ -36,12 +36,10 @@ import math
 import sys
 import time
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import TwistStamped, WrenchStamped
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.time import Time
@@ -50,6 +48,7 @@ from std_msgs.msg import Header
 
 from .config import ConfigError, model_values, read_file
 from .model.parameters import SPEC_BY_KEY, Spec
+from .ros_main import run_node
 from .ros_params import model_defaults
 
 NODE_NAME = 'forebody_sim'
@@ -428,28 +427,8 @@ class ForebodySim(Node):
 
 
 def main(args=None):
-    """Run the simulator until SIGINT or SIGTERM; return the exit status (0; 2 on bad setup)."""
-    node = None
-    status = 0
-    try:
-        rclpy.init(args=args)
-        node = ForebodySim(argv=args)
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except Exception as exc:   # a bad parameter or params file: say so, no traceback
-        print(f'{NODE_NAME}: error: {exc}', file=sys.stderr)
-        status = 2
-    finally:
-        try:
-            if node is not None:
-                node.destroy_node()
-            rclpy.try_shutdown()
-        except (KeyboardInterrupt, ExternalShutdownException):
-            pass
-    return status
+    """Run the node until SIGINT or SIGTERM; return the exit status (0; 2 on bad setup)."""
+    return run_node((lambda: ForebodySim(argv=args)), NODE_NAME, args)
 
 
 if __name__ == '__main__':

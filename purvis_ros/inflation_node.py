@@ -11,14 +11,12 @@ import math
 import sys
 import time
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 SetParametersResult)
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
@@ -30,6 +28,7 @@ from .model.parameters import SPEC_BY_KEY, SPECS, ParameterError, groups
 from .model.steady import steady_state
 from .model.stepper import Stepper
 from .node_rules import finite3, rotate, speed_and_angle, stamp_ns, unit_quaternion
+from .ros_main import run_node
 from .ros_params import (NODE_CHOICES, NODE_FLAGS, NODE_SPECS,
                          as_float, check_model_values, check_node_value, model_defaults,
                          model_description)
@@ -534,38 +533,8 @@ def _header(time_):
 
 
 def main(args=None):
-    """Run the node until SIGINT or SIGTERM; return the exit status (0; 2 on bad setup).
-
-    rclpy's signal handlers shut the context down; spin then raises
-    ExternalShutdownException (SIGTERM) or KeyboardInterrupt (SIGINT), or a callback or the
-    wait set that was running meets the invalid context (RCLError): all three are a clean
-    exit once rclpy was initialised and is no longer ok.
-    """
-    node = None
-    status = 0
-    initialised = False
-    try:
-        rclpy.init(args=args)
-        initialised = True
-        node = InflationNode()
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
-        while rclpy.ok():   # spin() can miss the shutdown wake-up on SIGTERM and hang
-            executor.spin_once(timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except Exception as exc:   # e.g. an unreadable --params-file: say so, no traceback
-        if not (initialised and not rclpy.ok()):
-            print(f'{NODE_NAME}: error: {exc}', file=sys.stderr)
-            status = 2
-    finally:
-        try:
-            if node is not None:
-                node.destroy_node()
-            rclpy.try_shutdown()
-        except (KeyboardInterrupt, ExternalShutdownException):
-            pass
-    return status
+    """Run the node until SIGINT or SIGTERM; return the exit status (0; 2 on bad setup)."""
+    return run_node(InflationNode, NODE_NAME, args)
 
 
 if __name__ == '__main__':
