@@ -4,9 +4,9 @@ Importing this module (pytest does so before any test module) fixes the DDS envi
 for the whole run, so every node created here and every subprocess started from here
 (which inherits ``os.environ``) talks only to this run:
 
-- ``ROS_DOMAIN_ID``: ``PURVIS_TEST_DOMAIN_ID`` if set, else 1 + (pid mod 101), i.e. in
-  1..101, which keeps Fast DDS's ports out of Linux's ephemeral range and off the default
-  domain 0.
+- ``ROS_DOMAIN_ID``: ``PURVIS_TEST_DOMAIN_ID`` if set, else a domain in 1..101 that no
+  other test run on this machine holds (a lock file per domain), which keeps Fast DDS's
+  ports out of Linux's ephemeral range and off the default domain 0.
 - ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``: discovery never leaves this machine.
 - ``RMW_IMPLEMENTATION=rmw_fastrtps_cpp`` unless already set: the only RMW the wheels ship.
 
@@ -23,6 +23,7 @@ Fixtures:
   ``spin_until(executor, predicate, timeout)`` spins it until the predicate holds.
 """
 
+import fcntl
 import os
 import random
 import shutil
@@ -38,12 +39,32 @@ REPO = Path(__file__).resolve().parent.parent
 PACKAGE = 'purvis_ros'
 
 
+_DOMAIN_LOCK = None   # held open for the whole run: the domain is ours while it lives
+
+
 def _choose_domain_id():
-    """Return this run's ROS domain id: PURVIS_TEST_DOMAIN_ID, else one in 1..101."""
+    """Return this run's ROS domain id: PURVIS_TEST_DOMAIN_ID, else a free one in 1..101.
+
+    A domain is taken by holding an exclusive lock on /tmp/purvis_ros_domain_<id>.lock, so
+    two test runs on one machine at the same time never share a domain; the search starts
+    at 1 + (pid mod 101) so that runs spread over the range.
+    """
+    global _DOMAIN_LOCK
     forced = os.environ.get('PURVIS_TEST_DOMAIN_ID')
     if forced:
         return int(forced)
-    return 1 + os.getpid() % 101
+    start = os.getpid() % 101
+    for k in range(101):
+        domain = 1 + (start + k) % 101
+        lock = open(f'/tmp/purvis_ros_domain_{domain}.lock', 'w')
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            lock.close()
+            continue
+        _DOMAIN_LOCK = lock
+        return domain
+    raise RuntimeError('no free ROS domain in 1..101: 101 test runs at once?')
 
 
 os.environ['ROS_DOMAIN_ID'] = str(_choose_domain_id())
