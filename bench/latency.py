@@ -13,12 +13,12 @@ own process, and for each:
   without an answer one second after the stream ends);
 * samples the node process's CPU share (utime + stime from /proc/<pid>/stat over the
   measured window, in % of one core) and resident memory (VmRSS and VmHWM from
-  /proc/<pid>/status, at the end of the window), and the load of everything else;
+  /proc/<pid>/status, at the end of the window), and the whole machine's (/proc/stat);
 * stops the node with SIGINT and checks that it exits.
 
 Other work shares the machine's two cores: before each stream the driver waits (up to
 ``--quiet-wait`` s) until the machine is nearly idle (``--quiet``), and it reports the CPU
-used by everything else during each stream next to the figures.
+used by the whole machine during each stream next to the figures.
 
 The first ``--warmup`` seconds of each stream (the inflation node's line stretch and start of
 inflation included) are sent but not counted. The driver's subscriptions are raw (no
@@ -275,8 +275,7 @@ class Driver:
                     p50=p50, p99=p99, max=peak, mean=mean,
                     cpu=100.0 * (cpu1 - cpu0) / wall, rss=rss, hwm=hwm,
                     driver_cpu=100.0 * (self_cpu1 - self_cpu0) / wall,
-                    other_cpu=100.0 * ((busy1 - busy0) - (cpu1 - cpu0)
-                                       - (self_cpu1 - self_cpu0)) / wall)
+                    machine_cpu=100.0 * (busy1 - busy0) / wall)
 
     def close(self):
         """Destroy the node and shut rclpy down."""
@@ -324,7 +323,7 @@ def measure(driver, name, argv, env, rate, args):
 COLUMNS = (('sent', 'inputs', '{:d}'), ('rate', 'rate Hz', '{:.1f}'), ('lost', 'lost', '{:d}'),
            ('p50', 'p50 us', '{:.0f}'), ('p99', 'p99 us', '{:.0f}'), ('max', 'max us', '{:.0f}'),
            ('cpu', 'CPU %', '{:.1f}'), ('rss', 'RSS MiB', '{:.1f}'),
-           ('driver_cpu', 'drv CPU %', '{:.1f}'), ('other_cpu', 'other %', '{:.0f}'))
+           ('driver_cpu', 'drv CPU %', '{:.1f}'), ('machine_cpu', 'mach. %', '{:.0f}'))
 SUMMED = ('sent', 'lost')
 
 
@@ -355,8 +354,8 @@ def table(results, rates):
             print(f'  {rate:>6g} Hz {name:<15} p99 by round [us]: '
                   + ', '.join(f'{r["p99"]:.0f}' for r in rounds)
                   + '; lost: ' + ', '.join(str(r['lost']) for r in rounds)
-                  + '; other load [% of a core]: '
-                  + ', '.join(f'{r["other_cpu"]:.0f}' for r in rounds))
+                  + '; machine busy [% of a core]: '
+                  + ', '.join(f'{r["machine_cpu"]:.0f}' for r in rounds))
     print()
     print('  where the inputs were lost (whole streams, warm-up included; received = the '
           "node's own count: echo_node's at exit, inflation_node's 'accepted' on /diagnostics)")
@@ -438,8 +437,8 @@ def main(argv=None):
     finally:
         driver.close()
     print('latency: input publish to forebody/riser_force received, matched by stamp; CPU '
-          'in % of one core; drv = the driver process; other = the rest of the machine '
-          '(other work) during the stream; inputs and lost summed over the rounds, the '
+          'in % of one core; drv = the driver process; mach. = the whole machine, all processes '
+          '(of 200), tick-based; inputs and lost summed over the rounds, the '
           'other figures the median of the rounds')
     table(results, args.rates)
     print()
