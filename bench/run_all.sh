@@ -1,5 +1,5 @@
 #!/bin/sh
-# Run the three benchmarks and write their output to bench/results.txt (not kept in git;
+# Run the benchmarks and write their output to bench/results.txt (not kept in git;
 # the documented figures are in docs/performance.md).
 #   bench/run_all.sh                  with .venv/bin/python (make venv)
 #   PYTHON=/path/to/python bench/run_all.sh
@@ -17,6 +17,9 @@ export PYTHONPATH="$repo${PYTHONPATH:+:$PYTHONPATH}"
     echo
     echo "## offline_accuracy.py"
     "$python" "$here/offline_accuracy.py"
+    echo
+    echo "## callback_cost.py"
+    "$python" "$here/callback_cost.py"
     echo
     echo "## latency.py"
     "$python" "$here/latency.py"
