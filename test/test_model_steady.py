@@ -41,7 +41,7 @@ def test_steady_drag_is_the_stagnation_pressure_on_the_mouth():
     est = simulate(p, 40 * p.radial_length / p.forebody_speed)
     q = 0.5 * p.air_density * p.forebody_speed ** 2
     r = est['canopy_radius_m'][-1]
-    assert est['drag_N'][-1] == pytest.approx(q * math.pi * r * r, rel=1e-9)
+    assert est['drag_N'][-1] == pytest.approx(q * math.pi * r * r, rel=1e-7)
 
 
 def test_infinite_mass_run_settles_on_the_analytic_steady_state():

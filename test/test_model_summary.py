@@ -40,3 +40,31 @@ def test_summary_fill_and_peak_are_read_off_the_history():
     assert s.fill_time_s == t[k] and r[k - 1] < s.steady_radius_m <= r[k]
     assert s.peak_tension_N == T.max() and s.peak_tension_time_s == t[np.argmax(T)]
     assert s.opening_force_ratio == pytest.approx(T.max() / s.steady_tension_N)
+
+
+@pytest.mark.parametrize('name', ['full_scale_solid', 'ribbon_46ft'])
+def test_vectorised_outputs_equal_the_stepper_estimate(name):
+    from purvis_ros.model.simulate import estimate_columns
+    from purvis_ros.model.stepper import Stepper
+    st = Stepper(shipped(name), free_forebody=True)
+    for _ in range(30):
+        est = st.advance(0.01)
+        cols = estimate_columns(np.array([st.tau]), np.array([st.y]), st.g, st.scales)
+        for field, value in est._asdict().items():
+            assert cols[field][0] == pytest.approx(value, rel=1e-9, abs=1e-12), field
+
+
+def test_offline_run_agrees_with_the_node_stepper():
+    from purvis_ros.model.stepper import Stepper
+    p = shipped('full_scale_solid')
+    res = simulate(p, 1.0)
+    st = Stepper(p, free_forebody=True)
+    # RK4 at the default 0.005 tau: radius within 1e-5, tension within 1e-4 of LSODA
+    # (at 0.01 tau the radius error during the fast rise was 2e-4; it falls as h^4)
+    worst_r = worst_T = 0.0
+    for k, t in enumerate(res['time_s'][1:], start=1):
+        est = st.advance(t - st.time_s)
+        worst_r = max(worst_r, abs(est.canopy_radius_m / res['canopy_radius_m'][k] - 1))
+        worst_T = max(worst_T, abs(est.line_tension_N - res['line_tension_N'][k]))
+    assert worst_r < 1e-5
+    assert worst_T < 1e-4 * res['line_tension_N'].max()

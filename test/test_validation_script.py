@@ -55,8 +55,8 @@ def test_metrics_of_the_wind_tunnel_case(val):
 
 
 def test_a_model_error_is_kept_not_raised(val):
-    # Full scale at infinite mass with the canopy at rest leaves the model domain.
-    p = val.params_of('full_scale_solid', initial_speed_ratio=0.0)
+    # The wind-tunnel canopy starting at rest from a 2 cm mouth overshoots R_c = 1.
+    p = val.params_of('wind_tunnel_solid', initial_speed_ratio=0.0, initial_radius=0.02)
     r = val.run('at rest', p, True, duration_tau=3.0)
     assert not r.ok and 'ModelDomainError' in r.error
 

@@ -100,8 +100,8 @@ SPECS = (
     Spec('gravity', 'gravity', 'm/s^2', 'gravitational acceleration g',
          0.0, INF, high_open=True),
     Spec('solver.max_step_tau', 'max_step_tau', '-',
-         'largest RK4 substep in nondimensional time tau = V t / s',
-         0.0, 0.1, low_open=True, default=0.01),
+         'largest RK4 substep of the real-time stepper in nondimensional time tau = V t / s',
+         0.0, 0.01, low_open=True, default=0.005),
 )
 
 SPEC_BY_KEY = {spec.key: spec for spec in SPECS}
@@ -125,7 +125,7 @@ class Parameters:
     gravity_angle: float
     air_density: float
     gravity: float
-    max_step_tau: float = 0.01
+    max_step_tau: float = 0.005
 
     def __post_init__(self):
         """Check every field against its spec and the cross-field constraints."""
