@@ -15,15 +15,12 @@ then prints the number of inputs it received (the driver's count of inputs lost 
 
 import sys
 
-import rclpy
 from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from std_msgs.msg import Float64
 
-#: The inflation node's output QoS: reliable, keep last 10, volatile.
-OUTPUT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+from purvis_ros.inflation_node import INPUT_QOS, OUTPUT_QOS   # the same QoS as the node
+from purvis_ros.ros_main import run_node
 
 
 class EchoNode(Node):
@@ -42,8 +39,7 @@ class EchoNode(Node):
         self._drag = Vector3Stamped()
         self._riser = WrenchStamped()
         self.received = 0
-        self.create_subscription(TwistStamped, 'forebody/twist', self.on_twist,
-                                 qos_profile_sensor_data)
+        self.create_subscription(TwistStamped, 'forebody/twist', self.on_twist, INPUT_QOS)
 
     def on_twist(self, msg):
         """Publish radius, tension, drag and riser force (last) for one input."""
@@ -63,22 +59,17 @@ class EchoNode(Node):
 
 
 def main(args=None):
-    """Spin the echo node on a SingleThreadedExecutor until SIGINT or SIGTERM."""
-    node = None
-    try:
-        rclpy.init(args=args)
-        node = EchoNode()
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            print(f'echo_node: received {node.received}', flush=True)
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    """Spin the echo node until SIGINT or SIGTERM (as inflation_node does); print the count."""
+    nodes = []
+
+    def make():
+        nodes.append(EchoNode())
+        return nodes[0]
+
+    status = run_node(make, 'echo_node', args)
+    if nodes:
+        print(f'echo_node: received {nodes[0].received}', flush=True)
+    return status
 
 
 if __name__ == '__main__':

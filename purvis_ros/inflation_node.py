@@ -48,6 +48,12 @@ DIAGNOSTICS_TOPIC = '/diagnostics'
 
 #: Outputs: reliable, keep last 10 (a late subscriber gets nothing old: volatile).
 OUTPUT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+#: Input: the sensor-data profile (best effort, volatile) with a deeper queue. Its default
+#: keep-last 5 is 5 ms at 1 kHz: bench/latency.py lost inputs to scheduling stalls at that
+#: depth (the bare echo node too) and none at 50; 100 leaves room for 100 ms.
+INPUT_QOS = QoSProfile(depth=100, reliability=qos_profile_sensor_data.reliability,
+                       durability=qos_profile_sensor_data.durability,
+                       history=qos_profile_sensor_data.history)
 
 
 class CallbackTimer:
@@ -245,11 +251,11 @@ class InflationNode(Node):
         if self.input_type == 'odometry':
             self._input_topic = ODOM_TOPIC
             self._input_sub = self.create_subscription(
-                Odometry, ODOM_TOPIC, self.on_odometry, qos_profile_sensor_data)
+                Odometry, ODOM_TOPIC, self.on_odometry, INPUT_QOS)
         else:
             self._input_topic = TWIST_TOPIC
             self._input_sub = self.create_subscription(
-                TwistStamped, TWIST_TOPIC, self.on_twist, qos_profile_sensor_data)
+                TwistStamped, TWIST_TOPIC, self.on_twist, INPUT_QOS)
         self._deploy_sub = self.create_subscription(
             Empty, DEPLOY_TOPIC, self._on_deploy_topic, 10)
         self._deploy_srv = self.create_service(Trigger, '~/deploy', self._on_deploy_service)
