@@ -38,7 +38,7 @@ import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import TwistStamped, WrenchStamped
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -49,7 +49,7 @@ from std_msgs.msg import Header
 from .config import ConfigError, model_values, read_file
 from .model.parameters import SPEC_BY_KEY, Spec
 from .ros_main import run_node
-from .ros_params import model_defaults
+from .ros_params import descriptor, model_defaults
 
 NODE_NAME = 'forebody_sim'
 TWIST_TOPIC = 'forebody/twist'
@@ -201,19 +201,6 @@ def stamp_of(ns):
     return Time(nanoseconds=ns).to_msg()
 
 
-def _descriptor(spec, description, read_only=True):
-    """Return a read-only descriptor with the spec's range where it is finite."""
-    d = ParameterDescriptor(description=description, additional_constraints=spec.allowed(),
-                            read_only=read_only)
-    if spec.integer:
-        d.integer_range = [IntegerRange(from_value=int(spec.low), to_value=int(spec.high),
-                                        step=1)]
-    elif math.isfinite(spec.low) and math.isfinite(spec.high):
-        d.floating_point_range = [FloatingPointRange(from_value=float(spec.low),
-                                                     to_value=float(spec.high), step=0.0)]
-    return d
-
-
 class ForebodySim(Node):
     """The point-mass forebody as a ROS 2 node (see the module docstring)."""
 
@@ -267,14 +254,15 @@ class ForebodySim(Node):
         for key in MODEL_KEYS:
             spec = SPEC_BY_KEY[key]
             text = f'{spec.description} [{spec.unit}]; read at start-up'
-            self.declare_parameter(key, float(defaults[key]), _descriptor(spec, text))
+            self.declare_parameter(key, float(defaults[key]),
+                                   descriptor(spec, text, read_only=True))
         if sources:
             self.get_logger().info('forebody keys default to the inflation_node section '
                                    'of ' + ', '.join(sources))
         for spec in SIM_SPECS:
             default = int(spec.default) if spec.integer else float(spec.default)
-            self.declare_parameter(spec.key, default,
-                                   _descriptor(spec, f'{spec.description} [{spec.unit}]'))
+            text = f'{spec.description} [{spec.unit}]'
+            self.declare_parameter(spec.key, default, descriptor(spec, text, read_only=True))
         for key, (default, allowed, text) in SIM_STRINGS.items():
             more = 'one of ' + ', '.join(allowed) if allowed else ''
             self.declare_parameter(key, default, ParameterDescriptor(

@@ -14,7 +14,7 @@ import time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry
-from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
+from rcl_interfaces.msg import (ParameterDescriptor,
                                 SetParametersResult)
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.node import Node
@@ -30,7 +30,8 @@ from .model.stepper import Stepper
 from .node_rules import finite3, rotate, speed_and_angle, stamp_ns, unit_quaternion
 from .ros_main import run_node
 from .ros_params import (NODE_CHOICES, NODE_FLAGS, NODE_SPECS,
-                         as_float, check_model_values, check_node_value, model_defaults,
+                         as_float, check_model_values, check_node_value, descriptor,
+                         model_defaults,
                          model_description)
 
 NODE_NAME = 'inflation_node'
@@ -79,19 +80,6 @@ class CallbackTimer:
             self.max = seconds
 
 
-def _descriptor(spec, description, read_only=False):
-    """Return the ParameterDescriptor of a numeric spec (ranges only where finite)."""
-    d = ParameterDescriptor(description=description, additional_constraints=spec.allowed(),
-                            read_only=read_only)
-    if spec.integer:
-        d.integer_range = [IntegerRange(from_value=int(spec.low), to_value=int(spec.high),
-                                        step=1)]
-    elif math.isfinite(spec.low) and math.isfinite(spec.high):
-        d.floating_point_range = [FloatingPointRange(from_value=float(spec.low),
-                                                     to_value=float(spec.high), step=0.0)]
-    return d
-
-
 class InflationNode(Node):
     """The inflation model as a ROS 2 node (see the module docstring and docs/node.md)."""
 
@@ -136,10 +124,10 @@ class InflationNode(Node):
             self.get_logger().error(problem)
         for spec in SPECS:
             self._declare(spec.key, defaults.get(spec.key),
-                          _descriptor(spec, model_description(spec)), spec)
+                          descriptor(spec, model_description(spec)), spec)
         for spec in NODE_SPECS:
             self._declare(spec.key, spec.default,
-                          _descriptor(spec, f'{spec.description} [{spec.unit}]'), spec)
+                          descriptor(spec, f'{spec.description} [{spec.unit}]'), spec)
         for key, (default, allowed, text) in NODE_CHOICES.items():
             self._declare(key, default, ParameterDescriptor(
                 description=text, additional_constraints='one of ' + ', '.join(allowed),

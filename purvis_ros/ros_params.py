@@ -10,6 +10,8 @@ with the same :class:`Spec` machinery) and :data:`NODE_CHOICES` / :data:`NODE_FL
 import math
 from pathlib import Path
 
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+
 from .config import ConfigError, model_values, read_file
 from .model.parameters import SPEC_BY_KEY, SPECS, ParameterError, Parameters, Spec
 
@@ -129,3 +131,16 @@ def check_model_values(values):
         return Parameters.from_keys(values), ''
     except (ParameterError, TypeError, ValueError) as exc:
         return None, str(exc)
+
+
+def descriptor(spec, description, read_only=False):
+    """Return the ParameterDescriptor of a numeric spec (ranges only where both are finite)."""
+    d = ParameterDescriptor(description=description, additional_constraints=spec.allowed(),
+                            read_only=read_only)
+    if spec.integer:
+        d.integer_range = [IntegerRange(from_value=int(spec.low), to_value=int(spec.high),
+                                        step=1)]
+    elif math.isfinite(spec.low) and math.isfinite(spec.high):
+        d.floating_point_range = [FloatingPointRange(from_value=float(spec.low),
+                                                     to_value=float(spec.high), step=0.0)]
+    return d
