@@ -1,13 +1,13 @@
 """Echo node: the cost of ROS 2 alone, the baseline of ``bench/latency.py``.
 
 It has the interface of ``inflation_node`` and nothing else: it subscribes
-``forebody/twist`` (geometry_msgs/TwistStamped, sensor-data QoS) and answers each message
-with the same four outputs on the same topics with the same QoS -- ``canopy/radius`` and
-``lines/tension`` (std_msgs/Float64), ``canopy/drag`` (geometry_msgs/Vector3Stamped) and
-``forebody/riser_force`` (geometry_msgs/WrenchStamped), the last published last -- the
-stamped ones carrying the input's header. There is no model: the radius and tension are 0,
-the drag and riser force are the input velocity. The four messages are allocated once and
-reused, as the inflation node does.
+``forebody/twist`` (geometry_msgs/TwistStamped, the node's input QoS) and answers each
+message with the same outputs on the same topics with the same QoS -- ``canopy/radius``,
+``lines/tension`` and ``lines/peak_tension`` (std_msgs/Float64), ``canopy/drag``
+(geometry_msgs/Vector3Stamped) and ``forebody/riser_force`` (geometry_msgs/WrenchStamped),
+the last published last -- the stamped ones carrying the input's header. There is no
+model: the radius and tensions are 0, the drag and riser force are the input velocity. The
+messages are allocated once and reused, as the inflation node does.
 
 Run: ``python bench/echo_node.py`` (ROS arguments accepted); stops on SIGINT or SIGTERM and
 then prints the number of inputs it received (the driver's count of inputs lost on the way in).
@@ -24,13 +24,14 @@ from purvis_ros.ros_main import run_node
 
 
 class EchoNode(Node):
-    """Answer each forebody/twist message with the four outputs of inflation_node."""
+    """Answer each forebody/twist message with the outputs of inflation_node."""
 
     def __init__(self):
-        """Create the four publishers, the reused messages and the subscription."""
+        """Create the publishers, the reused messages and the subscription."""
         super().__init__('echo_node')
         self._pub_radius = self.create_publisher(Float64, 'canopy/radius', OUTPUT_QOS)
         self._pub_tension = self.create_publisher(Float64, 'lines/tension', OUTPUT_QOS)
+        self._pub_peak = self.create_publisher(Float64, 'lines/peak_tension', OUTPUT_QOS)
         self._pub_drag = self.create_publisher(Vector3Stamped, 'canopy/drag', OUTPUT_QOS)
         self._pub_riser = self.create_publisher(WrenchStamped, 'forebody/riser_force',
                                                 OUTPUT_QOS)
@@ -47,6 +48,7 @@ class EchoNode(Node):
         v = msg.twist.linear
         self._pub_radius.publish(self._radius)
         self._pub_tension.publish(self._tension)
+        self._pub_peak.publish(self._tension)
         m = self._drag
         m.header = msg.header
         m.vector.x, m.vector.y, m.vector.z = v.x, v.y, v.z

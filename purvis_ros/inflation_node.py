@@ -43,6 +43,7 @@ ODOM_TOPIC = 'forebody/odom'
 DEPLOY_TOPIC = 'deploy'
 RADIUS_TOPIC = 'canopy/radius'
 TENSION_TOPIC = 'lines/tension'
+PEAK_TENSION_TOPIC = 'lines/peak_tension'
 DRAG_TOPIC = 'canopy/drag'
 RISER_TOPIC = 'forebody/riser_force'
 DIAGNOSTICS_TOPIC = '/diagnostics'
@@ -226,11 +227,13 @@ class InflationNode(Node):
         """Create the publishers and the message objects reused for every estimate."""
         self._pub_radius = self.create_publisher(Float64, RADIUS_TOPIC, OUTPUT_QOS)
         self._pub_tension = self.create_publisher(Float64, TENSION_TOPIC, OUTPUT_QOS)
+        self._pub_peak = self.create_publisher(Float64, PEAK_TENSION_TOPIC, OUTPUT_QOS)
         self._pub_drag = self.create_publisher(Vector3Stamped, DRAG_TOPIC, OUTPUT_QOS)
         self._pub_riser = self.create_publisher(WrenchStamped, RISER_TOPIC, OUTPUT_QOS)
         self._pub_diag = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, 10)
         self._msg_radius = Float64()
         self._msg_tension = Float64()
+        self._msg_peak = Float64()
         self._msg_drag = Vector3Stamped()
         self._msg_riser = WrenchStamped()
 
@@ -437,10 +440,14 @@ class InflationNode(Node):
         self._publish(header, est, ns, phi, unit, t0)
 
     def _publish(self, header, est, ns, phi, unit, t0):
-        """Publish the four outputs of ``est`` for this input; NaN never leaves the node."""
+        """Publish the outputs of ``est`` for this input (riser force last); never NaN.
+
+        ``lines/peak_tension`` is the largest tension at the model's substeps since the
+        previous input: at 100 Hz an opening can peak between two messages.
+        """
         r, tension, drag, riser = (est.canopy_radius_m, est.line_tension_N, est.drag_N,
                                    est.riser_force_N)
-        if not (finite3(r, tension, drag) and math.isfinite(riser)):
+        if not (finite3(r, tension, drag) and finite3(riser, est.peak_line_tension_N, 0.0)):
             self._reject(rules.MODEL_DOMAIN, f'non-finite output {est}')
             return self._fault(f'model domain error: non-finite output at t = {est.time_s} s')
         ux, uy, uz = unit
@@ -450,6 +457,9 @@ class InflationNode(Node):
         m = self._msg_tension
         m.data = tension
         self._pub_tension.publish(m)
+        m = self._msg_peak
+        m.data = est.peak_line_tension_N
+        self._pub_peak.publish(m)
         m = self._msg_drag
         m.header = header
         v = m.vector

@@ -69,9 +69,12 @@ class Rig:
         self.deploy_pub = d.create_publisher(Empty, 'deploy', 10)
         self.clock_pub = d.create_publisher(Clock, '/clock', 10)
         self.radius, self.tension, self.drag, self.riser, self.diag = [], [], [], [], []
+        self.peak = []
         self.diag_stamps = []
         d.create_subscription(Float64, 'canopy/radius', lambda m: self.radius.append(m.data), 100)
         d.create_subscription(Float64, 'lines/tension', lambda m: self.tension.append(m.data),
+                              100)
+        d.create_subscription(Float64, 'lines/peak_tension', lambda m: self.peak.append(m.data),
                               100)
         d.create_subscription(Vector3Stamped, 'canopy/drag', self.drag.append, 100)
         d.create_subscription(WrenchStamped, 'forebody/riser_force', self.riser.append, 100)
@@ -80,7 +83,8 @@ class Rig:
         self.reset_cli = d.create_client(Trigger, 'inflation_node/reset')
         self.param_cli = AsyncParameterClient(d, self.ns + '/inflation_node')
         node = self.node
-        outputs = (node._pub_radius, node._pub_tension, node._pub_drag, node._pub_riser)
+        outputs = (node._pub_radius, node._pub_tension, node._pub_peak, node._pub_drag,
+                   node._pub_riser)
         assert spin_until(executor, lambda: (
             self.input.get_subscription_count() > 0
             and self.deploy_pub.get_subscription_count() > 0
@@ -166,6 +170,9 @@ def assert_matches_model(rig, stamps, velocities, params=PARAMS):
     assert rig.radius == pytest.approx([e.canopy_radius_m for e in expected], rel=1e-12)
     assert rig.tension == pytest.approx([e.line_tension_N for e in expected], rel=1e-12,
                                         abs=1e-9)
+    assert rig.peak == pytest.approx([e.peak_line_tension_N for e in expected], rel=1e-12,
+                                     abs=1e-9)
+    assert all(p >= t for p, t in zip(rig.peak, rig.tension))
     for m, e, v in zip(rig.drag, expected, velocities):
         u = [c / math.dist(v, (0, 0, 0)) for c in v]
         assert m.header.frame_id == 'world'
@@ -260,8 +267,8 @@ def test_reset_clears_the_state_and_waits_for_the_next_deploy(rig):
     for ns in stamps:
         assert rig.send(ns)
     assert rig.radius[10] == PARAMS.initial_radius
-    rig.radius, rig.tension, rig.drag, rig.riser = (x[10:] for x in (
-        rig.radius, rig.tension, rig.drag, rig.riser))
+    rig.radius, rig.tension, rig.peak, rig.drag, rig.riser = (x[10:] for x in (
+        rig.radius, rig.tension, rig.peak, rig.drag, rig.riser))
     assert_matches_model(rig, stamps, [DOWN] * 5)
 
 

@@ -51,7 +51,8 @@ def test_vectorised_outputs_equal_the_stepper_estimate(name):
         est = st.advance(0.01)
         cols = estimate_columns(np.array([st.tau]), np.array([st.y]), st.g, st.scales)
         for field, value in est._asdict().items():
-            assert cols[field][0] == pytest.approx(value, rel=1e-9, abs=1e-12), field
+            if field != 'peak_line_tension_N':   # the stepper's is over its substeps
+                assert cols[field][0] == pytest.approx(value, rel=1e-9, abs=1e-12), field
 
 
 def test_offline_run_agrees_with_the_node_stepper():
@@ -68,3 +69,18 @@ def test_offline_run_agrees_with_the_node_stepper():
         worst_T = max(worst_T, abs(est.line_tension_N - res['line_tension_N'][k]))
     assert worst_r < 1e-5
     assert worst_T < 1e-4 * res['line_tension_N'].max()
+
+
+def test_node_stepper_reports_the_peak_between_messages():
+    # At 100 Hz the wind-tunnel opening (40 ms) is 4 messages long: the tension at the
+    # message times misses the peak by 10 %; the peak over the substeps does not.
+    from purvis_ros.model.stepper import Stepper
+    p = shipped('wind_tunnel_solid')
+    true_peak = simulate(p, 0.2, infinite_mass=True)['line_tension_N'].max()
+    st = Stepper(p, free_forebody=False)
+    ests = [st.advance(0.01) for _ in range(20)]
+    sampled = max(e.line_tension_N for e in ests)
+    peak = max(e.peak_line_tension_N for e in ests)
+    assert sampled < 0.95 * true_peak
+    assert peak == pytest.approx(true_peak, rel=1e-3)
+    assert all(e.peak_line_tension_N >= e.line_tension_N for e in ests)

@@ -193,4 +193,5 @@ def estimate_columns(tau, Y, g, sc):
         'line_angle_rad': np.arctan2(R_c, X),
         'separation_m': X * sc.length,
         'radial_flux_speed_mps': v_R * sc.speed,
+        'peak_line_tension_N': sigma * sc.force,   # every sample is its own span
     }

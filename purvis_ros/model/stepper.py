@@ -48,6 +48,7 @@ class Estimate(NamedTuple):
     line_angle_rad: float         # Psi, line to axis (Eq. 13) [rad]
     separation_m: float           # x_B - x_c [m]
     radial_flux_speed_mps: float  # u_R, air through the skirt pores (porous; Eq. 29) [m/s]
+    peak_line_tension_N: float    # largest T at the substeps of the last advance [N]
 
 
 def _rk4(rates, y, h, args):
@@ -146,6 +147,7 @@ class Stepper:
         self.tau = 0.0
         self.y = initial_state(self.g, params.initial_speed_ratio)
         self.G = self.g.G
+        self.peak_sigma = 0.0   # largest sigma at the substeps of the last advance
         self.h_max = min(params.max_step_tau, line_mode_step(self.g, free_forebody))
         self.rates = solid_rates
         if params.porosity > 0.0:
@@ -179,11 +181,15 @@ class Stepper:
         elif forebody_speed is not None:
             raise ValueError('forebody_speed is prescribed only when free_forebody is False')
         y = self.y
+        g = self.g
+        peak = 0.0
         for k in range(n):
-            y = self._substep(y, h, (self.g, self.G + dG * k * h, dG, dv_B), self.tau + k * h)
+            y = self._substep(y, h, (g, self.G + dG * k * h, dG, dv_B), self.tau + k * h)
+            peak = max(peak, line_tension(line_geometry(y[0], y[3])[0], g.L0, g.kappa))
         if dv_B is not None:
             y[4] = v_end
         self.y, self.tau, self.G = y, self.tau + span, G_end
+        self.peak_sigma = peak
         return self.estimate()
 
     def _gravity_term(self, gravity_angle):
@@ -233,4 +239,5 @@ class Stepper:
             line_angle_rad=math.atan2(sin_psi, cos_psi),
             separation_m=X * sc.length,
             radial_flux_speed_mps=v_R * sc.speed,
+            peak_line_tension_N=max(sigma, self.peak_sigma) * sc.force,
         )
