@@ -24,7 +24,7 @@ NODE_NAME = 'inflation_node'
 #: Keys of the node that are not model parameters (ROS parameters of inflation_node).
 NODE_KEYS = frozenset({
     'use_sim_time', 'input_type', 'auto_deploy', 'min_deploy_speed', 'max_input_gap',
-    'diagnostics_period', 'log_throttle',
+    'diagnostics_period', 'log_throttle', 'input_depth',
 })
 
 

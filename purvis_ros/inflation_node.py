@@ -29,10 +29,9 @@ from .model.steady import steady_state
 from .model.stepper import Stepper
 from .node_rules import finite3, rotate, speed_and_angle, stamp_ns, unit_quaternion
 from .ros_main import run_node
-from .ros_params import (NODE_CHOICES, NODE_FLAGS, NODE_SPECS,
-                         as_float, check_model_values, check_node_value, descriptor,
-                         model_defaults,
-                         model_description)
+from .ros_params import (NODE_CHOICES, NODE_FLAGS, NODE_SPEC_BY_KEY, NODE_SPECS,
+                         READ_ONLY_NODE_KEYS, as_float, check_model_values, check_node_value,
+                         descriptor, model_defaults, model_description)
 
 NODE_NAME = 'inflation_node'
 WAITING, INFLATING, INFLATED, FAULT = 'waiting', 'inflating', 'inflated', 'fault'
@@ -50,12 +49,22 @@ DIAGNOSTICS_TOPIC = '/diagnostics'
 
 #: Outputs: reliable, keep last 10 (a late subscriber gets nothing old: volatile).
 OUTPUT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-#: Input: the sensor-data profile (best effort, volatile) with a deeper queue. Its default
-#: keep-last 5 is 5 ms at 1 kHz: bench/latency.py lost inputs to scheduling stalls at that
-#: depth (the bare echo node too) and none at 50; 100 leaves room for 100 ms.
-INPUT_QOS = QoSProfile(depth=100, reliability=qos_profile_sensor_data.reliability,
-                       durability=qos_profile_sensor_data.durability,
-                       history=qos_profile_sensor_data.history)
+
+
+def input_qos(depth):
+    """Return the input QoS: the sensor-data profile (best effort, volatile), ``depth`` deep.
+
+    The profile's keep-last 5 is 5 ms at 1 kHz: bench/latency.py lost inputs to scheduling
+    stalls at that depth (a bare echo node too). A deeper queue rides out longer stalls but
+    lets answers lag by up to ``depth`` messages when the machine cannot keep up.
+    """
+    return QoSProfile(depth=depth, reliability=qos_profile_sensor_data.reliability,
+                      durability=qos_profile_sensor_data.durability,
+                      history=qos_profile_sensor_data.history)
+
+
+#: The input QoS at the default ``input_depth``.
+INPUT_QOS = input_qos(NODE_SPEC_BY_KEY['input_depth'].default)
 
 
 class CallbackTimer:
@@ -128,7 +137,8 @@ class InflationNode(Node):
                           descriptor(spec, model_description(spec)), spec)
         for spec in NODE_SPECS:
             self._declare(spec.key, spec.default,
-                          descriptor(spec, f'{spec.description} [{spec.unit}]'), spec)
+                          descriptor(spec, f'{spec.description} [{spec.unit}]',
+                                     read_only=spec.key in READ_ONLY_NODE_KEYS), spec)
         for key, (default, allowed, text) in NODE_CHOICES.items():
             self._declare(key, default, ParameterDescriptor(
                 description=text, additional_constraints='one of ' + ', '.join(allowed),
@@ -209,6 +219,7 @@ class InflationNode(Node):
         self.max_input_gap = get('max_input_gap').value
         self.diagnostics_period = get('diagnostics_period').value
         self.log_throttle = get('log_throttle').value
+        self.input_depth = get('input_depth').value
 
     def _update_model_parameters(self):
         """Validate the declared model parameters as a set; store them or the problem."""
@@ -242,11 +253,11 @@ class InflationNode(Node):
         if self.input_type == 'odometry':
             self._input_topic = ODOM_TOPIC
             self._input_sub = self.create_subscription(
-                Odometry, ODOM_TOPIC, self.on_odometry, INPUT_QOS)
+                Odometry, ODOM_TOPIC, self.on_odometry, input_qos(self.input_depth))
         else:
             self._input_topic = TWIST_TOPIC
             self._input_sub = self.create_subscription(
-                TwistStamped, TWIST_TOPIC, self.on_twist, INPUT_QOS)
+                TwistStamped, TWIST_TOPIC, self.on_twist, input_qos(self.input_depth))
         self._deploy_sub = self.create_subscription(
             Empty, DEPLOY_TOPIC, self._on_deploy_topic, 10)
         self._deploy_srv = self.create_service(Trigger, '~/deploy', self._on_deploy_service)

@@ -36,7 +36,14 @@ NODE_SPECS = (
     Spec('log_throttle', 'log_throttle', 's',
          'least wall time between two log lines about the same rejection reason',
          0.0, 3600.0, default=5.0),
+    Spec('input_depth', 'input_depth', 'messages',
+         'depth of the best-effort input queue (keep last): how long a stall the node rides '
+         'out without dropping inputs (20 = 20 ms at 1 kHz), and so the most an answer can '
+         'lag behind under overload; read-only, set at start-up',
+         1, 10000, integer=True, default=20),
 )
+#: Node parameters fixed at start-up (they shape subscriptions).
+READ_ONLY_NODE_KEYS = frozenset({'input_depth'})
 NODE_SPEC_BY_KEY = {spec.key: spec for spec in NODE_SPECS}
 
 #: String node parameters: key -> (default, allowed values, description).

@@ -466,3 +466,12 @@ def test_params_file_with_inf_gives_a_double_parameter():
         node.destroy_node()
     finally:
         rclpy.shutdown(context=context)
+
+
+@pytest.mark.parametrize('rig', [{'input_depth': 7}], indirect=True)
+def test_input_depth_sets_the_queue_and_is_read_only(rig):
+    subs = [s for s in rig.node.subscriptions if s.topic_name.endswith('forebody/twist')]
+    assert [s.qos_profile.depth for s in subs] == [7]
+    assert subs[0].qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT
+    result = rig.node.set_parameters([Parameter('input_depth', value=50)])[0]
+    assert not result.successful and rig.node.get_parameter('input_depth').value == 7
