@@ -195,14 +195,17 @@ def shape_of_fig5(r, m):
 
     ``t10``/``t90``: tau at 10 % and 90 % of the rise from R0 to the steady radius. The start
     is flat when the mean dR/dtau over the first quarter of tau_90 is below a quarter of the
-    steepest dR/dtau. ``peaks``: the local maxima of R above the steady radius, in tau and R.
+    steepest dR/dtau. ``peaks``: the local maxima of R more than 1e-4 above the steady radius,
+    in tau and R.
     """
     res, ts, s = r.result, m['tau_unit_s'], m['s_m']
     tau, R = res['time_s'] / ts, res['canopy_radius_m'] / s
     R0, Rss = m['R0'], m['steady_R']
     t10 = first_reach(tau, R, R0 + 0.1 * (Rss - R0))
     t90 = first_reach(tau, R, R0 + 0.9 * (Rss - R0))
-    inner = (R[1:-1] > R[:-2]) & (R[1:-1] >= R[2:]) & (R[1:-1] > Rss)
+    # maxima at least 1e-4 Rss above steady: below that are the integrator's
+    # tolerance-level wiggles in the settled tail, not the oscillation
+    inner = (R[1:-1] > R[:-2]) & (R[1:-1] >= R[2:]) & (R[1:-1] > Rss * (1.0 + 1e-4))
     idx = np.nonzero(inner)[0] + 1
     peaks = [(float(tau[i]), float(R[i])) for i in idx]
     amplitudes = [p_R - Rss for _, p_R in peaks]
