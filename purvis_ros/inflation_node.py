@@ -438,10 +438,12 @@ class InflationNode(Node):
         except (ArithmeticError, ValueError, NotImplementedError) as exc:
             self._reject(rules.MODEL_DOMAIN, str(exc))
             return self._fault(f'cannot start the model: {exc}')
-        try:
-            self.steady_radius = steady_state(groups(p)).R_c * p.radial_length
-        except (ArithmeticError, ValueError):
-            self.steady_radius = None
+        self.steady_radius = None   # porous: no closed form; see _publish
+        if p.porosity == 0.0:
+            try:
+                self.steady_radius = steady_state(groups(p)).R_c * p.radial_length
+            except (ArithmeticError, ValueError):
+                pass
         self.stepper = stepper
         self.frame_id = header.frame_id
         self.deploy_ns = ns
@@ -483,10 +485,21 @@ class InflationNode(Node):
         self._pub_riser.publish(m)
         self.last_ns, self.phi, self.unit, self.estimate = ns, phi, unit, est
         self.accepted += 1
-        if self.phase == INFLATING and self.steady_radius is not None \
-                and r >= self.steady_radius:
+        if self.phase == INFLATING and self._filled(est):
             self.phase = INFLATED
         self.timing.add(time.perf_counter() - t0)
+
+    def _filled(self, est):
+        """Return True once the canopy counts as inflated (see docs/node.md, Phases).
+
+        Solid: the radius reaches the analytic steady radius at the line-stretch speed.
+        Porous (no closed-form steady state): the radius stops growing for the first time
+        above its line-stretch value.
+        """
+        r = est.canopy_radius_m
+        if self.steady_radius is not None:
+            return r >= self.steady_radius
+        return r > self.stepper.params.initial_radius and est.radial_rate_mps <= 0.0
 
     # -- diagnostics --------------------------------------------------------------------
 

@@ -475,3 +475,21 @@ def test_input_depth_sets_the_queue_and_is_read_only(rig):
     assert subs[0].qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT
     result = rig.node.set_parameters([Parameter('input_depth', value=50)])[0]
     assert not result.successful and rig.node.get_parameter('input_depth').value == 7
+
+
+RIBBON, RIBBON_VALUES = load(REPO / 'config' / 'ribbon_46ft.yaml')
+
+
+@pytest.mark.parametrize('rig', [{k: (float(v) if isinstance(v, float) else v)
+                                  for k, v in RIBBON_VALUES.items()}], indirect=True)
+def test_porous_canopy_runs_in_the_node_and_reaches_the_inflated_phase(rig):
+    down = (0.0, 0.0, -RIBBON.forebody_speed)
+    stamps = [T0 + k * 5 * MS for k in range(80)]      # 0.4 s at 200 Hz: past the first max
+    for ns in stamps:
+        assert rig.send(ns, down)
+    assert rig.node.phase == 'inflated'
+    assert_matches_model(rig, stamps, [down] * len(stamps), params=RIBBON)
+    radius = rig.radius
+    k = next(i for i in range(1, len(radius)) if radius[i] <= radius[i - 1]
+             and radius[i] > RIBBON.initial_radius)
+    assert max(radius[:k + 1]) > 0.7 * RIBBON.radial_length
