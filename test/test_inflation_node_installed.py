@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistStamped, Vector3Stamped, WrenchStamped
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64
@@ -83,12 +84,21 @@ class NodeProcess:
             d.create_subscription(Vector3Stamped, 'canopy/drag', self.drag.append, 1000),
             d.create_subscription(WrenchStamped, 'forebody/riser_force', self.riser.append,
                                   1000)]
+        self.diagnostics = []
+        d.create_subscription(DiagnosticArray, '/diagnostics', self.diagnostics.append, 10)
 
     def wait_ready(self, timeout=20.0):
-        """Wait until the node's input and all four outputs are matched with the driver."""
+        """Wait until the node's input and outputs are matched and it has reported once.
+
+        The driver seeing the node's writers does not mean the node's writers have matched
+        the driver's readers yet: a line-stretch answer published in between is lost, and
+        the repeated first message is then rejected (stamp not after the last). The first
+        /diagnostics report (after diagnostics_period, 1 s) comes well after discovery.
+        """
         ok = spin_until(self.ex, lambda: self.proc.poll() is not None or (
             self.input.get_subscription_count() > 0
-            and all(s.get_publisher_count() > 0 for s in self.subs)), timeout=timeout)
+            and all(s.get_publisher_count() > 0 for s in self.subs)
+            and self.diagnostics), timeout=timeout)
         assert ok and self.proc.poll() is None, self.stop()
 
     def send(self, ns, v):
