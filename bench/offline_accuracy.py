@@ -5,14 +5,17 @@ finite; infinite mass always) the same equations -- the core's own right-hand si
 ``Stepper.rates`` -- are integrated by ``solve_ivp(method='DOP853', rtol=1e-10, atol=1e-12)``
 from the same initial state. That is the reference. Against it:
 
-* ``simulate()``, the integration of ``purvis-simulate`` (fixed-step RK4, every substep kept;
-  its peak is the largest sampled tension, as the CLI prints it);
+* ``simulate()``, the integration of ``purvis-simulate`` (LSODA, rtol 1e-8, atol 1e-10,
+  sampled every 0.01 tau; its peak is the largest sampled tension, as the CLI prints it;
+  its evaluation count is not exposed by odeint's caller and is shown as "-");
 * plain ``solve_ivp`` (RK45 at its default tolerances, and tighter) with dense output, its
   peak refined exactly as the reference's (the best it can do);
 * for infinite mass, the node's real-time stepper: ``Stepper(params, free_forebody=False)``
   driven by ``advance(dt, V)`` at 100 Hz and 1 kHz. The node only sees the state at its
-  messages: its peak is the largest *sampled* tension, compared with the true (continuous)
-  peak. The integration error at the samples is reported separately.
+  messages: its tension at the messages misses a peak between them; the node therefore
+  also publishes the largest tension at its substeps (``peak_line_tension_N``,
+  ``lines/peak_tension``), shown in a row of its own. The integration error at the
+  samples is reported separately.
 
 Peak tension and its time come from the dense output: the largest value on a fine grid,
 refined with a bounded scalar optimisation. The steady radius is the radius at the end of the
@@ -119,7 +122,8 @@ def node_run(params, rate_hz, duration_s):
     st = Stepper(params, free_forebody=False)
     per_message = math.ceil(1.0 / rate_hz / st.scales.time / st.h_max - 1e-9)
     return t, np.array([e.line_tension_N for e in rows]), \
-        np.array([e.canopy_radius_m for e in rows]), 4 * per_message * (len(t) - 1), wall
+        np.array([e.canopy_radius_m for e in rows]), 4 * per_message * (len(t) - 1), wall, \
+        np.array([e.peak_line_tension_N for e in rows])
 
 
 def rel(a, b):
@@ -160,9 +164,8 @@ def case(name, params, infinite_mass):
     row('reference DOP853 1e-10/1e-12', peak, t_peak, r_end, nfev, ref.wall, refs)
     res, wall = best_time(lambda: simulate(params, infinite_mass=infinite_mass))
     s = res.summary()
-    row(f'purvis-simulate (RK4 h={ref.stepper.h_max:.4g})', s.peak_tension_N,
-        s.peak_tension_time_s, float(res['canopy_radius_m'][-1]),
-        4 * (len(res['time_s']) - 1), wall, refs)
+    row('purvis-simulate (LSODA 1e-8/1e-10)', s.peak_tension_N,
+        s.peak_tension_time_s, float(res['canopy_radius_m'][-1]), '-', wall, refs)
     for label, options in PLAIN:
         try:
             tr, nfev = integrate(params, free, options)
@@ -180,12 +183,15 @@ def node_rows(params, ref, refs):
     """Print the node's stepper rows (sampled peak against the true peak)."""
     for rate in NODE_RATES_HZ:
         try:
-            t, T, r, evals, wall = node_run(params, rate, ref.end_s)
+            t, T, r, evals, wall, T_peak = node_run(params, rate, ref.end_s)
         except (ArithmeticError, ValueError) as exc:
             print(f'  node stepper {rate:g} Hz FAILED: {type(exc).__name__}: {str(exc)[:90]}')
             continue
         k = int(np.argmax(T))
         row(f'node stepper {rate:g} Hz, sampled', T[k], t[k], r[-1], evals, wall, refs)
+        j = int(np.argmax(T_peak))
+        row(f'node stepper {rate:g} Hz, peak_tension', T_peak[j], t[j], r[-1], evals, wall,
+            refs)
         at_samples = np.max(np.abs(T - ref.tension(t))) / refs[0]
         print(f'  {"":<34} (integration error at the {len(t) - 1} samples: '
               f'max |T - T_ref(t)| = {100 * at_samples:.1e} % of peak)')
