@@ -198,11 +198,16 @@ def groups(p: Parameters, speed=None, gravity_angle=None) -> Groups:
         eta_L=p.line_mass / p.canopy_mass,
         eta_B=p.forebody_mass / p.canopy_mass,
         kappa=2.0 * p.line_count * p.line_stiffness / (p.air_density * v * v * math.pi * s * s),
-        G=s * p.gravity * math.cos(phi) / (v * v),
+        G=gravity_group(p, v, phi),
         L0=p.line_length / s,
         R0=p.initial_radius / s,
         lam=p.porosity,
     )
+
+
+def gravity_group(p: Parameters, speed, gravity_angle):
+    """Return G = s g cos(phi) / V^2 at reference speed ``speed`` [m/s], angle [rad]."""
+    return p.radial_length * p.gravity * math.cos(gravity_angle) / (speed * speed)
 
 
 class Scales(NamedTuple):

@@ -19,7 +19,7 @@ from typing import NamedTuple
 from . import porous, solid
 from .dynamics import canopy_acceleration, forebody_acceleration, radial_acceleration
 from .lines import line_geometry, line_tension
-from .parameters import Parameters, Scales, groups
+from .parameters import Parameters, Scales, gravity_group, groups
 
 
 class ModelDomainError(ArithmeticError):
@@ -196,7 +196,7 @@ class Stepper:
         """Return G for ``gravity_angle`` [rad] at the reference speed (None: unchanged)."""
         if gravity_angle is None:
             return self.G
-        return groups(self.params, gravity_angle=gravity_angle).G
+        return gravity_group(self.params, self.scales.speed, gravity_angle)
 
     def _substep(self, y, h, args, tau):
         """One RK4 substep, checked: raises ModelDomainError instead of returning NaN."""
