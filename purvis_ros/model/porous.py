@@ -162,14 +162,10 @@ def fluid_velocities(R_c, Rdot_c, v_c, p_x, p_r, lam):
     ``v_R = (3 p_r / (2 R_s R_c^2) - Rdot_c) / lam``; (a, b) from
     ``relative_axial_speeds``; ``v_i = v_c - a``, ``v_m = v_c - b``;
     ``v_x = v_c + Rdot_c - (b + Rdot_c) / lam`` (Eq. 16 solved for v_x).
-    Returns PorousFlow(v_i, v_m, v_x, v_R).
+    Returns PorousFlow(v_i, v_m, v_x, v_R): the velocities of :func:`porous_terms`.
     """
-    _check_geometry(R_c, lam)
-    R_s = 1.0 - R_c
-    vol = R_s * R_c * R_c
-    U = 1.5 * p_r / vol
-    a, b = relative_axial_speeds(2.0 * R_s * U / R_c, v_c - p_x / vol)
-    return PorousFlow(v_c - a, v_c - b, v_c + Rdot_c - (b + Rdot_c) / lam, (U - Rdot_c) / lam)
+    t = porous_terms(R_c, Rdot_c, v_c, p_x, p_r, lam)
+    return PorousFlow(t.v_i, t.v_m, t.v_x, t.v_R)
 
 
 def inlet_pressure(v_c, a):
