@@ -23,11 +23,11 @@ from pathlib import Path
 import numpy as np
 
 from .config import ConfigError, load
-from .forebody_sim import PointMass, initial_velocity
+from .forebody_sim import PointMass, dt_ns_of, initial_velocity
 from .model.parameters import ParameterError
 from .model.simulate import SimulationResult, simulate
 from .model.stepper import Stepper
-from .node_rules import speed_and_angle
+from .node_rules import speed_and_angle, stamp_ns
 
 #: Columns of a closed-loop record, Estimate field names where one exists.
 COLUMNS = ('time_s', 'canopy_radius_m', 'line_tension_N', 'drag_N', 'riser_force_N',
@@ -38,11 +38,6 @@ START_NS = 1_000_000_000      # forebody_sim's default start_time: 1 s
 
 class DemoError(RuntimeError):
     """The demo could not run to the end; the message says what went wrong."""
-
-
-def dt_ns_of(rate_hz):
-    """Return the state step [ns] forebody_sim uses at ``rate_hz``."""
-    return max(1, round(1e9 / rate_hz))
 
 
 def emulate(params, duration_s, rate_hz, hold='linear'):
@@ -176,7 +171,7 @@ def make_recorder(context, namespace):
     node.sim_done = None
 
     def ns(header):
-        return header.stamp.sec * 1_000_000_000 + header.stamp.nanosec
+        return stamp_ns(header.stamp.sec, header.stamp.nanosec)
 
     rec = node.record
     node.create_subscription(Float64, 'canopy/radius', lambda m: rec['radius'].append(m.data),

@@ -48,6 +48,7 @@ from std_msgs.msg import Header
 
 from .config import ConfigError, model_values, read_file
 from .model.parameters import SPEC_BY_KEY, Spec
+from .node_rules import stamp_ns
 from .ros_main import run_node
 from .ros_params import descriptor, model_defaults
 
@@ -148,6 +149,11 @@ class PointMass:
         self.last_force = f
 
 
+def dt_ns_of(rate_hz):
+    """Return the state step [ns] at ``rate_hz``: whole nanoseconds, at least 1."""
+    return max(1, round(1e9 / rate_hz))
+
+
 def initial_velocity(speed, gravity_angle, heading):
     """Return the velocity [m/s] of ``speed`` at ``gravity_angle`` from straight down.
 
@@ -209,7 +215,7 @@ class ForebodySim(Node):
         super().__init__(NODE_NAME, **kwargs)
         self._declare_parameters(argv)
         self._read_parameters()
-        self.dt_ns = max(1, round(1e9 / self.rate))
+        self.dt_ns = dt_ns_of(self.rate)
         self.dt = self.dt_ns * 1e-9
         self.start_ns = round(self.start_time * 1e9)
         self.last_k = math.ceil(self.duration / self.dt - 1e-9)
@@ -317,7 +323,7 @@ class ForebodySim(Node):
     def on_riser_force(self, msg):
         """Take the answer for state k: integrate to k+1 and publish it (or end the run)."""
         s = msg.header.stamp
-        ns = s.sec * 1_000_000_000 + s.nanosec
+        ns = stamp_ns(s.sec, s.nanosec)
         if self.phase != RUNNING or ns != self.stamp_ns(self.k):
             self.unexpected += 1
             return
