@@ -244,6 +244,31 @@ def test_a_deployment_config_starts_the_forebody_at_the_stages_speed(tmp_path):
     assert 48.0 < params.forebody_speed < 49.5 and sources == [str(path)]   # 48.94 m/s
 
 
+def test_an_incomplete_deployment_block_is_an_error_naming_the_key(tmp_path):
+    """No silent fallback to the shipped 50 m/s: the missing key and the file are named."""
+    from purvis_ros import config
+    from purvis_ros.nodes.sim_params import shared_defaults
+
+    doc = yaml.safe_load(Path(config.__file__).parent.parent.joinpath(
+        'config', 'full_scale_solid.yaml').read_text())
+    section = doc['inflation_node']['ros__parameters']
+    del section['forebody']['initial_speed'], section['canopy']['initial_speed_ratio']
+    section['deployment'] = {'release_speed': 50.0, 'drag_area': 0.5,
+                             'forebody_drag_area': 0.64, 'canopy_release': 'progressive'}
+    path = tmp_path / 'deploy.yaml'
+    path.write_text(yaml.safe_dump(doc))
+    argv = ['forebody_sim', '--ros-args', '--params-file', str(path)]
+    with pytest.raises(ValueError, match='deployment.bag_mass') as info:
+        shared_defaults(argv)
+    assert str(path) in str(info.value)
+    more = tmp_path / 'bag.yaml'                  # the key in a later file completes it
+    more.write_text(yaml.safe_dump(
+        {'inflation_node': {'ros__parameters': {'deployment': {'bag_mass': 0.5}}}}))
+    values, sources = shared_defaults(argv + ['--params-file', str(more)])
+    assert 48.0 < values['forebody.initial_speed'] < 49.5
+    assert sources == [str(path), str(more)]
+
+
 def test_params_file_sections_reach_the_console_script(tmp_path):
     """Both sections apply; SIGINT ends it with status 0; a bad value exits 2, no traceback."""
     exe = Path(sys.executable).parent / 'forebody_sim'

@@ -78,37 +78,45 @@ def shared_defaults(argv):
 
     The shipped full-scale config first, then the ``inflation_node`` (or ``/**``) section
     of each ``--params-file`` in ``argv``; unreadable files are left to rcl to report.
+    With a ``deployment.*`` block in those files the initial speed is the stage's
+    (:func:`deployment_speed`); raises ValueError if the block cannot give one.
     """
     values, _ = model_defaults()
     found = {k: values[k] for k in MODEL_KEYS if k in values}
     sources = []
+    merged = {}
     for path in params_files(argv):
         try:
             flat = model_values(read_file(path))
         except (ConfigError, OSError):
             continue
+        merged.update(flat)
         taken = {k: flat[k] for k in MODEL_KEYS if k in flat}
-        taken.update(deployment_speed(flat))
-        if taken:
+        if taken or deployment_keys.given(flat):
             found.update(taken)
             sources.append(path)
+    found.update(deployment_speed(merged, sources))
     return found, sources
 
 
-def deployment_speed(flat):
+def deployment_speed(flat, sources=()):
     """
     Return {'forebody.initial_speed': the deployment stage's line-stretch speed} or {}.
 
     A config with a ``deployment.*`` block leaves ``forebody.initial_speed`` out (the stage
     gives it, docs/model.md 17): the forebody starts at the speed the stage hands over, not
-    at another config's. An incomplete set (the node reports it) gives {}.
+    at another config's. ``flat`` is the dotted keys of the ``--params-file`` sections
+    ``sources`` (later files win). {} without a block; a block the model refuses
+    (incomplete, out of range, or beside ``forebody.initial_speed``) raises ValueError
+    naming the files and the key: the simulator has no speed to start from.
     """
     if not deployment_keys.given(flat):
         return {}
     try:
         return {'forebody.initial_speed': Parameters.from_keys(flat).forebody_speed}
-    except ParameterError:
-        return {}
+    except ParameterError as exc:
+        raise ValueError(f'the deployment.* block of {", ".join(sources) or "the config"} '
+                         f'gives no line-stretch speed: {exc}') from None
 
 
 def truth_params(argv, forebody):
