@@ -81,20 +81,16 @@ def shared_defaults(argv):
     With a ``deployment.*`` block in those files the initial speed is the stage's
     (:func:`deployment_speed`); raises ValueError if the block cannot give one.
     """
-    values, _ = model_defaults()
-    found = {k: values[k] for k in MODEL_KEYS if k in values}
-    sources = []
-    merged = {}
+    merged, sources = {}, []
     for path in params_files(argv):
         try:
             flat = model_values(read_file(path))
         except (ConfigError, OSError):
             continue
         merged.update(flat)
-        taken = {k: flat[k] for k in MODEL_KEYS if k in flat}
-        if taken or deployment_keys.given(flat):
-            found.update(taken)
+        if deployment_keys.given(flat) or any(k in flat for k in MODEL_KEYS):
             sources.append(path)
+    found = {k: v for k, v in {**model_defaults()[0], **merged}.items() if k in MODEL_KEYS}
     found.update(deployment_speed(merged, sources))
     return found, sources
 
